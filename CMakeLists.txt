@@ -1,0 +1,42 @@
+# mpdqn — distributed actor–learner training for parameterised-action RL (MP-DQN).
+# One folder = one library target with an mpdqn:: alias; see ../shared/design.md.
+cmake_minimum_required(VERSION 3.20)
+project(mpdqn LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MPDQN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MPDQN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# The domains must reproduce the reference bit for bit: no FMA contraction, no fast-math.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-fast-math)
+
+find_package(Threads REQUIRED)
+find_package(absl REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+include(cmake/mpdqn_proto.cmake)
+
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(env_server)
+add_subdirectory(tools)
+
+if(MPDQN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,8 @@
+# mpdqn::domains — the Domain interface, registry, vector env and the built-in domains.
+# Pure C++: never links torch or gRPC.
+add_library(mpdqn_domains STATIC
+  domain.cc registry.cc vector_env.cc
+  platform/platform_env.cc platform/platform_domain.cc
+  goal/goal_env.cc goal/goal_domain.cc)
+add_library(mpdqn::domains ALIAS mpdqn_domains)
+target_link_libraries(mpdqn_domains PUBLIC mpdqn::common absl::span)

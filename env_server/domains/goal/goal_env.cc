@@ -1,0 +1,1 @@
+// Goal env: see goal_env.h

@@ -1,0 +1,71 @@
+// Reading the golden trajectories of ../shared/golden at test run time: locating the folder
+// (MPDQN_GOLDEN_DIR, default ../shared/golden beside the repository), parsing JSON-lines into
+// google.protobuf.Struct (exact doubles), and a RandomSource that checks every draw against
+// the recorded `rng` list.
+#pragma once
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "common/numpy_random.h"
+#include "google/protobuf/struct.pb.h"
+
+namespace mpdqn::testing {
+
+using google::protobuf::ListValue;
+using google::protobuf::Struct;
+using google::protobuf::Value;
+
+// $MPDQN_GOLDEN_DIR if set, else <repo>/../shared/golden.
+std::string GoldenDir();
+// Sorted paths of the files in `dir` ending in `suffix`; empty if the folder is missing.
+std::vector<std::string> ListFiles(const std::string& dir, const std::string& suffix);
+// One Struct per line; aborts the test (via gtest ADD_FAILURE + empty result) on parse errors.
+std::vector<Struct> ReadJsonLines(const std::string& path);
+
+const Value& Field(const Struct& s, const std::string& key);
+double Num(const Struct& s, const std::string& key);
+bool Bool(const Struct& s, const std::string& key);
+std::string Str(const Struct& s, const std::string& key);
+std::vector<double> Nums(const Struct& s, const std::string& key);
+std::vector<double> Nums(const Value& v);
+const Struct& Obj(const Struct& s, const std::string& key);
+bool Has(const Struct& s, const std::string& key);
+
+// Forwards to `inner` and compares each draw (method, arguments, value; exact ==) with the
+// expectations queued by Expect(); mismatches are collected, never thrown.
+class CheckingRandomSource final : public RandomSource {
+ public:
+  explicit CheckingRandomSource(RandomSource* inner) : inner_(inner) {}
+
+  // Queues a record's `rng` list: [method, args, value] entries; a draw of size n becomes n
+  // scalar expectations.
+  void Expect(const ListValue& draws);
+  double Normal(double loc, double scale) override;
+  double Uniform(double lo, double hi) override;
+  double RandomSample() override;
+
+  // Mismatches so far plus any expected draws not made; clears both.
+  std::vector<std::string> TakeErrors();
+
+ private:
+  struct Draw {
+    std::string method;
+    double a = 0, b = 0;
+    double value = 0;
+  };
+  double Check(const char* method, double a, double b, double value);
+
+  RandomSource* inner_;
+  std::deque<Draw> expected_;
+  std::vector<std::string> errors_;
+};
+
+// Field-by-field equality with a readable diff ("name[i]: got x want y"), exact ==.
+void ExpectSame(const std::string& what, const std::vector<double>& want, const double* got,
+                size_t n, std::vector<std::string>* errors);
+void ExpectSame(const std::string& what, double want, double got,
+                std::vector<std::string>* errors);
+
+}  // namespace mpdqn::testing
