@@ -1,2 +1,5 @@
 include(GoogleTest)
+add_subdirectory(testing)
+add_subdirectory(common)
 add_subdirectory(domains)
+add_subdirectory(env_server)

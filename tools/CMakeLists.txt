@@ -1,1 +1,5 @@
-
+# tools/: command-line programs (rollout, benchmarks, ...). No library code others depend on.
+add_subdirectory(rollout)
+if(MPDQN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

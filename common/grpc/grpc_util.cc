@@ -1,0 +1,157 @@
+#include "common/grpc/grpc_util.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "common/status.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/health_check_service_interface.h"
+
+namespace mpdqn {
+
+grpc::Status ToGrpcStatus(const absl::Status& status) {
+  if (status.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
+}
+
+absl::Status FromGrpcStatus(const grpc::Status& status) {
+  if (status.ok()) return absl::OkStatus();
+  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
+}
+
+bool IsLoopbackAddress(const std::string& host) {
+  return host == "localhost" || host == "::1" || host == "[::1]" ||
+         absl::StartsWith(host, "127.");
+}
+
+absl::Status ServerConfig::Validate() const {
+  if (address.empty()) return absl::InvalidArgumentError("empty listen address");
+  if (port < 0 || port > 65535) {
+    return absl::InvalidArgumentError(absl::StrCat("port ", port, " is outside [0, 65535]"));
+  }
+  if (!IsLoopbackAddress(address) && auth_token.empty() && !insecure) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "refusing to listen on non-loopback address '", address,
+        "' without an auth token (--auth_token or --auth_token_file) or an explicit --insecure"));
+  }
+  if (tls_cert_file.empty() != tls_key_file.empty()) {
+    return absl::InvalidArgumentError("TLS needs both a certificate and a key file");
+  }
+  if (max_message_bytes < 1024) return absl::InvalidArgumentError("max_message_bytes too small");
+  return absl::OkStatus();
+}
+
+namespace {
+
+absl::StatusOr<std::string> ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", path, "'"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  std::string token(absl::StripAsciiWhitespace(text));
+  if (token.empty()) return absl::InvalidArgumentError(absl::StrCat("token file '", path, "' is empty"));
+  return token;
+}
+
+absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
+                                          const std::vector<grpc::Service*>& services) {
+  RETURN_IF_ERROR(config.Validate());
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  std::shared_ptr<grpc::ServerCredentials> creds;
+  if (!config.tls_cert_file.empty()) {
+    ASSIGN_OR_RETURN(std::string cert, ReadFile(config.tls_cert_file));
+    ASSIGN_OR_RETURN(std::string key, ReadFile(config.tls_key_file));
+    grpc::SslServerCredentialsOptions opts;
+    opts.pem_key_cert_pairs.push_back({key, cert});
+    creds = grpc::SslServerCredentials(opts);
+  } else {
+    creds = grpc::InsecureServerCredentials();
+  }
+  grpc::ServerBuilder builder;
+  std::string host = config.address;
+  if (host.find(':') != std::string::npos && host.front() != '[') host = "[" + host + "]";
+  StartedServer out;
+  builder.AddListeningPort(absl::StrCat(host, ":", config.port), creds, &out.port);
+  builder.SetMaxReceiveMessageSize(config.max_message_bytes);
+  builder.SetMaxSendMessageSize(config.max_message_bytes);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS,
+                             static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_time)));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+                             static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_timeout)));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 0);
+  for (grpc::Service* s : services) builder.RegisterService(s);
+  out.server = builder.BuildAndStart();
+  if (!out.server || out.port == 0) {
+    return absl::UnavailableError(
+        absl::StrCat("could not listen on ", host, ":", config.port, " (port in use?)"));
+  }
+  out.server->GetHealthCheckService()->SetServingStatus(true);
+  return out;
+}
+
+grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string& token) {
+  if (token.empty()) return grpc::Status::OK;
+  const auto& md = context.client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end()) {
+    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "missing authorization metadata");
+  }
+  const std::string want = "Bearer " + token;
+  const grpc::string_ref got = it->second;
+  // Constant-time comparison over the expected length.
+  unsigned diff = got.size() == want.size() ? 0u : 1u;
+  for (size_t i = 0; i < want.size(); ++i) {
+    diff |= static_cast<unsigned>(want[i] ^ (i < got.size() ? got.data()[i] : 0));
+  }
+  if (diff != 0) return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "bad auth token");
+  return grpc::Status::OK;
+}
+
+absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config) {
+  if (config.target.empty()) return absl::InvalidArgumentError("empty target address");
+  std::shared_ptr<grpc::ChannelCredentials> creds;
+  if (!config.tls_ca_file.empty()) {
+    ASSIGN_OR_RETURN(std::string ca, ReadFile(config.tls_ca_file));
+    grpc::SslCredentialsOptions opts;
+    opts.pem_root_certs = ca;
+    creds = grpc::SslCredentials(opts);
+  } else {
+    creds = grpc::InsecureChannelCredentials();
+  }
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(config.max_message_bytes);
+  args.SetMaxSendMessageSize(config.max_message_bytes);
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS,
+              static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_time)));
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+              static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_timeout)));
+  args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  // Reconnect quickly after a server restart.
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  return grpc::CreateCustomChannel(config.target, creds, args);
+}
+
+void PrepareContext(grpc::ClientContext* context, const ChannelConfig& config,
+                    absl::Duration deadline) {
+  if (!config.auth_token.empty()) context->AddMetadata("authorization", "Bearer " + config.auth_token);
+  if (deadline != absl::InfiniteDuration()) {
+    context->set_deadline(absl::ToChronoTime(absl::Now() + deadline));
+  }
+}
+
+}  // namespace mpdqn

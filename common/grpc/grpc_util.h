@@ -1,0 +1,69 @@
+// gRPC helpers shared by every server and client: absl::Status <-> grpc::Status at the edge,
+// server start-up with the project's security rules (loopback by default; another address
+// needs a bearer token or an explicit insecure flag; optional TLS), keepalive, message-size
+// limits, health and reflection services; channels and per-call contexts with token and
+// deadline.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "grpcpp/grpcpp.h"
+
+namespace mpdqn {
+
+grpc::Status ToGrpcStatus(const absl::Status& status);
+absl::Status FromGrpcStatus(const grpc::Status& status);
+
+// True for 127.0.0.0/8, ::1 and "localhost".
+bool IsLoopbackAddress(const std::string& host);
+
+struct ServerConfig {
+  std::string address = "127.0.0.1";  // host to bind
+  int port = 0;                       // 0 = pick a free port
+  std::string auth_token;             // when set, every call needs "authorization: Bearer <t>"
+  bool insecure = false;              // allow a non-loopback address without a token
+  std::string tls_cert_file, tls_key_file;  // PEM files; both or neither
+  int max_message_bytes = 16 << 20;
+  absl::Duration keepalive_time = absl::Seconds(20);
+  absl::Duration keepalive_timeout = absl::Seconds(10);
+  // Refuses non-loopback binds without a token or `insecure`, and half-given TLS.
+  absl::Status Validate() const;
+};
+
+// Reads a token from a file (trailing whitespace stripped); NotFound/InvalidArgument on error.
+absl::StatusOr<std::string> ReadTokenFile(const std::string& path);
+
+struct StartedServer {
+  std::unique_ptr<grpc::Server> server;
+  int port = 0;  // the bound port
+};
+
+// Validates `config`, registers `services`, enables the standard health service (status
+// SERVING) and reflection, binds and starts. Unavailable if the port cannot be bound.
+absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
+                                          const std::vector<grpc::Service*>& services);
+
+// Unauthenticated unless `token` is empty or the call carries "authorization: Bearer <token>".
+grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string& token);
+
+struct ChannelConfig {
+  std::string target;      // host:port
+  std::string auth_token;  // sent as a bearer token when set
+  std::string tls_ca_file; // PEM root certificate: use TLS when set
+  int max_message_bytes = 16 << 20;
+  absl::Duration keepalive_time = absl::Seconds(20);
+  absl::Duration keepalive_timeout = absl::Seconds(10);
+};
+
+absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config);
+
+// Adds the bearer token (if any) and, when `deadline` is finite, a deadline from now.
+void PrepareContext(grpc::ClientContext* context, const ChannelConfig& config,
+                    absl::Duration deadline);
+
+}  // namespace mpdqn

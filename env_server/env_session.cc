@@ -1,0 +1,149 @@
+#include "env_server/env_session.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/status.h"
+#include "env_server/spec_convert.h"
+
+namespace mpdqn {
+
+EnvSession::~EnvSession() {
+  if (env_) stats_->SessionClosed(env_->num_envs());
+}
+
+void EnvSession::Handle(const v1::SessionRequest& request, v1::SessionResponse* response) {
+  response->set_request_id(request.request_id());
+  std::string kind;
+  absl::Status status;
+  switch (request.request_case()) {
+    case v1::SessionRequest::kOpen:
+      status = Open(request.open(), response->mutable_open(), &kind);
+      break;
+    case v1::SessionRequest::kStep:
+      status = Step(request.step(), response->mutable_step(), &kind);
+      break;
+    case v1::SessionRequest::kReset:
+      status = Reset(request.reset(), response->mutable_reset(), &kind);
+      break;
+    case v1::SessionRequest::REQUEST_NOT_SET:
+      kind = "empty_request";
+      status = absl::InvalidArgumentError("request has none of open, step, reset set");
+      break;
+  }
+  if (!status.ok()) {
+    response->clear_response();
+    response->mutable_error()->set_code(static_cast<int>(status.code()));
+    response->mutable_error()->set_message(std::string(status.message()));
+    stats_->Error(kind.empty() ? "other" : kind);
+  }
+}
+
+absl::Status EnvSession::Open(const v1::OpenSessionRequest& req, v1::OpenSessionResponse* out,
+                              std::string* kind) {
+  if (env_) {
+    *kind = "session_already_open";
+    return absl::FailedPreconditionError("this session is already open; start a new stream");
+  }
+  if (req.num_envs() < 1 || req.num_envs() > limits_.max_envs_per_session) {
+    *kind = "num_envs_out_of_range";
+    return absl::InvalidArgumentError(absl::StrCat("num_envs ", req.num_envs(),
+                                                   " is outside [1, ",
+                                                   limits_.max_envs_per_session, "]"));
+  }
+  domains::VectorEnvConfig config;
+  config.domain = req.domain();
+  config.num_envs = req.num_envs();
+  config.seed = req.seed();
+  config.options = OptionMap(req.options().begin(), req.options().end());
+  config.auto_reset = !req.disable_auto_reset();
+  auto env = domains::VectorEnv::Create(config);
+  if (!env.ok()) {
+    *kind = absl::IsNotFound(env.status()) ? "unknown_domain" : "bad_options";
+    return absl::InvalidArgumentError(env.status().message());
+  }
+  env_ = std::move(env).value();
+  stats_->SessionOpened(env_->num_envs());
+  const int n = env_->num_envs(), s = env_->observation_size(), p = env_->spec().parameter_size();
+  actions_.resize(n);
+  params_.resize(static_cast<size_t>(n) * p);
+  obs_.resize(static_cast<size_t>(n) * s);
+  final_obs_.resize(static_cast<size_t>(n) * s);
+  results_.resize(n);
+  ToProto(env_->spec(), out->mutable_spec());
+  env_->ResetAll(obs_.data());
+  out->mutable_observations()->Add(obs_.begin(), obs_.end());
+  out->set_session_id(session_id_);
+  return absl::OkStatus();
+}
+
+absl::Status EnvSession::Step(const v1::StepRequest& req, v1::StepResponse* out,
+                              std::string* kind) {
+  if (!env_) {
+    *kind = "not_open";
+    return absl::FailedPreconditionError("open the session before stepping");
+  }
+  const int n = env_->num_envs(), s = env_->observation_size(), p = env_->spec().parameter_size();
+  if (req.actions_size() != n) {
+    *kind = "wrong_action_count";
+    return absl::InvalidArgumentError(absl::StrCat("expected ", n, " actions (one per environment), got ",
+                                                   req.actions_size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    const v1::ParameterisedAction& a = req.actions(i);
+    if (a.params_size() != p) {
+      *kind = "wrong_parameter_count";
+      return absl::InvalidArgumentError(absl::StrCat(
+          "environment ", i, ": expected ", p, " parameters (all actions' blocks), got ",
+          a.params_size()));
+    }
+    actions_[i] = a.action();
+    std::copy(a.params().begin(), a.params().end(), params_.begin() + static_cast<size_t>(i) * p);
+  }
+  RETURN_IF_ERROR(env_->Step(actions_, params_, obs_.data(), final_obs_.data(), results_.data(), kind));
+  uint64_t episodes = 0;
+  out->mutable_results()->Reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const domains::EnvStep& r = results_[i];
+    v1::EnvStepResult* pr = out->add_results();
+    const float* obs = obs_.data() + static_cast<size_t>(i) * s;
+    pr->mutable_observation()->Add(obs, obs + s);
+    pr->set_reward(r.outcome.reward);
+    pr->set_terminal(r.outcome.terminal);
+    pr->set_truncated(r.outcome.truncated);
+    if (r.outcome.done()) {
+      const float* fin = final_obs_.data() + static_cast<size_t>(i) * s;
+      pr->mutable_final_observation()->Add(fin, fin + s);
+      ++episodes;
+    }
+    pr->set_episode_return(r.episode_return);
+    pr->set_episode_length(r.episode_length);
+    v1::StepInfo* info = pr->mutable_info();
+    info->set_substeps(r.outcome.substeps);
+    info->set_goal_scored(r.outcome.goal_scored);
+    info->set_end_reason(static_cast<v1::EndReason>(r.outcome.end_reason));
+  }
+  stats_->StepsServed(n, episodes);
+  return absl::OkStatus();
+}
+
+absl::Status EnvSession::Reset(const v1::ResetRequest& req, v1::ResetResponse* out,
+                               std::string* kind) {
+  if (!env_) {
+    *kind = "not_open";
+    return absl::FailedPreconditionError("open the session before resetting");
+  }
+  const int s = env_->observation_size();
+  std::vector<int> indices(req.env_indices().begin(), req.env_indices().end());
+  if (indices.empty()) {
+    for (int i = 0; i < env_->num_envs(); ++i) indices.push_back(i);
+  }
+  std::vector<float> obs(indices.size() * s);
+  absl::Status st = env_->Reset(indices, obs.data());
+  if (!st.ok()) {
+    *kind = "env_index_out_of_range";
+    return st;
+  }
+  out->mutable_observations()->Add(obs.begin(), obs.end());
+  return absl::OkStatus();
+}
+
+}  // namespace mpdqn

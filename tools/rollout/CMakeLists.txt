@@ -1,0 +1,2 @@
+add_executable(mpdqn-rollout rollout_main.cc)
+target_link_libraries(mpdqn-rollout PRIVATE mpdqn::env_client mpdqn::common absl::flags absl::flags_parse)
