@@ -26,6 +26,7 @@ void ToProto(const domains::DomainSpec& spec, v1::DomainSpec* out) {
   out->set_parameter_size(spec.parameter_size());
   out->set_max_episode_steps(spec.max_episode_steps);
   out->set_discount_hint(spec.discount_hint);
+  out->set_observation_bounds_strict(spec.observation_bounds_strict);
   for (const auto& [k, v] : spec.options) (*out->mutable_options())[k] = v;
 }
 

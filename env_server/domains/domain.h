@@ -30,6 +30,10 @@ struct DomainSpec {
   std::string id;  // versioned registry id, e.g. "platform-v1"
   std::vector<std::string> observation_names;
   std::vector<double> observation_low, observation_high;
+  // True when every observation is guaranteed to lie within the bounds; false when they are
+  // the reference's nominal Box, which its dynamics can leave (Goal: player position and
+  // orientation are not enforced).
+  bool observation_bounds_strict = true;
   std::vector<ActionDef> actions;
   int max_episode_steps = 0;
   double discount_hint = 0.99;

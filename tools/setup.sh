@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Sets up everything mpdqn needs on Debian 12 and builds it into build/.
+#   tools/setup.sh            install missing packages (apt-get as root, else sudo), configure, build
+# Idempotent: installed packages are skipped and the build is incremental (ccache when present).
+# Environment: MPDQN_BUILD_DIR (default build), MPDQN_BUILD_TYPE (default Release),
+#              MPDQN_JOBS (default: number of cores).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+packages=(
+  build-essential cmake ninja-build pkg-config ccache
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libabsl-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "[setup] installing: ${missing[*]}"
+  if [[ $(id -u) -eq 0 ]]; then
+    apt_get=(apt-get)
+  elif command -v sudo >/dev/null; then
+    apt_get=(sudo apt-get)
+  else
+    echo "[setup] error: need root or sudo to install ${missing[*]}" >&2
+    exit 1
+  fi
+  "${apt_get[@]}" update -qq
+  DEBIAN_FRONTEND=noninteractive "${apt_get[@]}" install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "[setup] all Debian packages present"
+fi
+
+build_dir=${MPDQN_BUILD_DIR:-build}
+jobs=${MPDQN_JOBS:-$(nproc)}
+generator=()
+if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
+  command -v ninja >/dev/null && generator=(-G Ninja)
+fi
+echo "[setup] configuring $build_dir"
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="${MPDQN_BUILD_TYPE:-Release}" >/dev/null
+echo "[setup] building with $jobs jobs (first build takes a few minutes)"
+start=$(date +%s)
+cmake --build "$build_dir" -j "$jobs"
+echo "[setup] build done in $(( $(date +%s) - start )) s: binaries in $build_dir/"
