@@ -20,13 +20,14 @@ if(CCACHE_PROGRAM)
 endif()
 
 # The domains must reproduce the reference bit for bit: no FMA contraction, no fast-math.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-fast-math)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers -ffp-contract=off -fno-fast-math)
 
 find_package(Threads REQUIRED)
 find_package(absl REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
+find_package(Torch REQUIRED)
 
 include(cmake/mpdqn_proto.cmake)
 

@@ -10,3 +10,5 @@ function(mpdqn_domain_test name)
 endfunction()
 
 mpdqn_domain_test(platform_parity_test)
+mpdqn_domain_test(goal_parity_test)
+mpdqn_domain_test(conformance_test)
