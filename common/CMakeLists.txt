@@ -7,3 +7,4 @@ target_link_libraries(mpdqn_common PUBLIC absl::status absl::statusor absl::stri
                       spdlog::spdlog Threads::Threads)
 
 add_subdirectory(grpc)
+add_subdirectory(nets)

@@ -59,22 +59,6 @@ void NumpyRandomState::Generate() {
   pos_ = 0;
 }
 
-uint32_t NumpyRandomState::NextUint32() {
-  if (pos_ == kN) Generate();
-  uint32_t y = mt_[pos_++];
-  y ^= (y >> 11);
-  y ^= (y << 7) & 0x9d2c5680u;
-  y ^= (y << 15) & 0xefc60000u;
-  y ^= (y >> 18);
-  return y;
-}
-
-double NumpyRandomState::RandomSample() {
-  const uint32_t a = NextUint32() >> 5;
-  const uint32_t b = NextUint32() >> 6;
-  return (a * 67108864.0 + b) / 9007199254740992.0;
-}
-
 double NumpyRandomState::StandardNormal() {
   if (has_gauss_) {
     has_gauss_ = false;

@@ -33,10 +33,23 @@ class NumpyRandomState final : public RandomSource {
   // SeedByArray(GymSeedKey(seed)).
   void SeedGym(uint64_t seed) { SeedByArray(GymSeedKey(seed)); }
 
-  uint32_t NextUint32();
+  // Inline: the domains draw several numbers per sub-step.
+  uint32_t NextUint32() {
+    if (pos_ == kN) Generate();
+    uint32_t y = mt_[pos_++];
+    y ^= (y >> 11);
+    y ^= (y << 7) & 0x9d2c5680u;
+    y ^= (y << 15) & 0xefc60000u;
+    y ^= (y >> 18);
+    return y;
+  }
   double Normal(double loc, double scale) override { return loc + scale * StandardNormal(); }
   double Uniform(double lo, double hi) override { return lo + (hi - lo) * RandomSample(); }
-  double RandomSample() override;
+  double RandomSample() override {
+    const uint32_t a = NextUint32() >> 5;
+    const uint32_t b = NextUint32() >> 6;
+    return (a * 67108864.0 + b) / 9007199254740992.0;
+  }
   double StandardNormal();
 
  private:

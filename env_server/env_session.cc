@@ -99,27 +99,32 @@ absl::Status EnvSession::Step(const v1::StepRequest& req, v1::StepResponse* out,
     std::copy(a.params().begin(), a.params().end(), params_.begin() + static_cast<size_t>(i) * p);
   }
   RETURN_IF_ERROR(env_->Step(actions_, params_, obs_.data(), final_obs_.data(), results_.data(), kind));
+  out->mutable_observations()->Add(obs_.begin(), obs_.end());
+  out->mutable_rewards()->Reserve(n);
+  out->mutable_terminals()->Reserve(n);
+  out->mutable_truncations()->Reserve(n);
+  out->mutable_episode_returns()->Reserve(n);
+  out->mutable_episode_lengths()->Reserve(n);
+  out->mutable_substeps()->Reserve(n);
+  out->mutable_goals_scored()->Reserve(n);
+  out->mutable_end_reasons()->Reserve(n);
   uint64_t episodes = 0;
-  out->mutable_results()->Reserve(n);
   for (int i = 0; i < n; ++i) {
     const domains::EnvStep& r = results_[i];
-    v1::EnvStepResult* pr = out->add_results();
-    const float* obs = obs_.data() + static_cast<size_t>(i) * s;
-    pr->mutable_observation()->Add(obs, obs + s);
-    pr->set_reward(r.outcome.reward);
-    pr->set_terminal(r.outcome.terminal);
-    pr->set_truncated(r.outcome.truncated);
+    out->add_rewards(r.outcome.reward);
+    out->add_terminals(r.outcome.terminal);
+    out->add_truncations(r.outcome.truncated);
+    out->add_episode_returns(r.episode_return);
+    out->add_episode_lengths(r.episode_length);
+    out->add_substeps(r.outcome.substeps);
+    out->add_goals_scored(r.outcome.goal_scored);
+    out->add_end_reasons(static_cast<v1::EndReason>(r.outcome.end_reason));
     if (r.outcome.done()) {
+      out->add_done_envs(i);
       const float* fin = final_obs_.data() + static_cast<size_t>(i) * s;
-      pr->mutable_final_observation()->Add(fin, fin + s);
+      out->mutable_final_observations()->Add(fin, fin + s);
       ++episodes;
     }
-    pr->set_episode_return(r.episode_return);
-    pr->set_episode_length(r.episode_length);
-    v1::StepInfo* info = pr->mutable_info();
-    info->set_substeps(r.outcome.substeps);
-    info->set_goal_scored(r.outcome.goal_scored);
-    info->set_end_reason(static_cast<v1::EndReason>(r.outcome.end_reason));
   }
   stats_->StepsServed(n, episodes);
   return absl::OkStatus();

@@ -117,26 +117,36 @@ TEST_F(EnvServerTest, VectorStepAutoResetsAndKeepsEpisodeBookkeeping) {
   for (int round = 0; round < 300 && finished < 2 * n; ++round) {
     v1::StepResponse out;
     ASSERT_TRUE(session->Step(Actions(n, 3, round), &out).ok());
-    ASSERT_EQ(out.results_size(), n);
+    ASSERT_EQ(out.observations_size(), n * 9);
+    for (const auto size : {out.rewards_size(), out.terminals_size(), out.truncations_size(),
+                            out.episode_returns_size(), out.episode_lengths_size(),
+                            out.substeps_size(), out.goals_scored_size(), out.end_reasons_size()}) {
+      ASSERT_EQ(size, n);
+    }
+    ASSERT_EQ(out.final_observations_size(), out.done_envs_size() * 9);
+    int next_done = 0;
     for (int i = 0; i < n; ++i) {
-      const v1::EnvStepResult& r = out.results(i);
-      ASSERT_EQ(r.observation_size(), 9);
-      returns[i] += r.reward();
+      returns[i] += out.rewards(i);
       ++lengths[i];
-      EXPECT_NEAR(r.episode_return(), returns[i], 1e-12);  // summation order is the same
-      EXPECT_EQ(r.episode_length(), lengths[i]);
-      if (r.terminal() || r.truncated()) {
+      EXPECT_NEAR(out.episode_returns(i), returns[i], 1e-12);  // same summation order
+      EXPECT_EQ(out.episode_lengths(i), lengths[i]);
+      const bool done = out.terminals(i) || out.truncations(i);
+      EXPECT_FALSE(out.terminals(i) && out.truncations(i));
+      if (done) {
         ++finished;
-        EXPECT_EQ(r.final_observation_size(), 9);
-        EXPECT_NE(r.info().end_reason(), v1::END_REASON_UNSPECIFIED);
+        ASSERT_LT(next_done, out.done_envs_size());
+        EXPECT_EQ(out.done_envs(next_done++), i);
+        EXPECT_NE(out.end_reasons(i), v1::END_REASON_UNSPECIFIED);
+        EXPECT_GT(out.substeps(i), 0);
         // After auto-reset the observation is the deterministic Platform start state.
-        EXPECT_FLOAT_EQ(r.observation(0), static_cast<float>(-0.96208530805687209));
+        EXPECT_FLOAT_EQ(out.observations(i * 9), static_cast<float>(-0.96208530805687209));
         returns[i] = 0.0;
         lengths[i] = 0;
       } else {
-        EXPECT_EQ(r.final_observation_size(), 0);
+        EXPECT_EQ(out.end_reasons(i), v1::END_REASON_UNSPECIFIED);
       }
     }
+    EXPECT_EQ(next_done, out.done_envs_size());
   }
   EXPECT_GE(finished, 2 * n);
   ASSERT_TRUE(session->Close().ok());
@@ -164,13 +174,14 @@ TEST_F(EnvServerTest, SameSeedSameTrajectoryAndMatchesInProcessVectorEnv) {
       params.insert(params.end(), act.params().begin(), act.params().end());
     }
     ASSERT_TRUE(local->Step(actions, params, obs.data(), fin.data(), steps.data()).ok());
+    EXPECT_EQ(ra.SerializeAsString(), rb.SerializeAsString());
+    if (ra.SerializeAsString() != rc.SerializeAsString()) differs_from_other_seed = true;
     for (int i = 0; i < n; ++i) {
-      EXPECT_EQ(ra.results(i).SerializeAsString(), rb.results(i).SerializeAsString());
-      EXPECT_EQ(ra.results(i).reward(), steps[i].outcome.reward);
-      for (int j = 0; j < 9; ++j) EXPECT_EQ(ra.results(i).observation(j), obs[i * 9 + j]);
-      if (ra.results(i).SerializeAsString() != rc.results(i).SerializeAsString())
-        differs_from_other_seed = true;
+      EXPECT_EQ(ra.rewards(i), steps[i].outcome.reward);
+      EXPECT_EQ(ra.terminals(i), steps[i].outcome.terminal);
+      EXPECT_EQ(ra.episode_returns(i), steps[i].episode_return);
     }
+    for (int j = 0; j < n * 9; ++j) EXPECT_EQ(ra.observations(j), obs[j]);
   }
   EXPECT_TRUE(differs_from_other_seed);
 }
@@ -205,7 +216,7 @@ TEST_F(EnvServerTest, ConcurrentSessionsAllServed) {
       const int p = s->opened().spec().parameter_size();
       for (int r = 0; r < kRounds; ++r) {
         v1::StepResponse out;
-        if (!s->Step(Actions(kEnvs, p, r), &out).ok() || out.results_size() != kEnvs) ++failures;
+        if (!s->Step(Actions(kEnvs, p, r), &out).ok() || out.rewards_size() != kEnvs) ++failures;
       }
       if (!s->Close().ok()) ++failures;
     });

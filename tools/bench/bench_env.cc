@@ -123,11 +123,48 @@ void BM_Grpc(benchmark::State& state, const std::string& domain_id) {
   server->server->Shutdown();
 }
 
+// EnvSession::Handle without any transport: request parsing excluded, response building
+// included. Separates the session's own cost from gRPC's in the Grpc figures.
+void BM_Session(benchmark::State& state, const std::string& domain_id) {
+  const int n = static_cast<int>(state.range(0));
+  EnvServerStats stats;
+  EnvSession session(EnvSessionLimits{}, &stats, 1);
+  v1::SessionRequest open;
+  open.mutable_open()->set_domain(domain_id);
+  open.mutable_open()->set_num_envs(n);
+  open.mutable_open()->set_seed(7);
+  v1::SessionResponse response;
+  session.Handle(open, &response);
+  const int p = response.open().spec().parameter_size();
+  ActionPool pool(response.open().spec().actions_size(), p, 64 * n);
+  std::vector<v1::SessionRequest> requests(64);
+  for (int r = 0; r < 64; ++r) {
+    for (int i = 0; i < n; ++i) {
+      v1::ParameterisedAction* a = requests[r].mutable_step()->add_actions();
+      const size_t k = static_cast<size_t>(r) * n + i;
+      a->set_action(pool.actions[k]);
+      a->mutable_params()->Add(pool.params.data() + k * p, pool.params.data() + (k + 1) * p);
+    }
+  }
+  size_t round = 0;
+  int64_t actions = 0;
+  for (auto _ : state) {
+    response.Clear();
+    session.Handle(requests[round++ % 64], &response);
+    actions += n;
+  }
+  state.counters["actions/s"] = benchmark::Counter(actions, benchmark::Counter::kIsRate);
+  state.counters["response_bytes"] = response.ByteSizeLong();
+}
+
 void RegisterAll() {
   for (const std::string& id : domains::DomainRegistry::Global().ids()) {
     benchmark::RegisterBenchmark(("InProcess/" + id).c_str(), BM_InProcess, id)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("VectorEnv/" + id).c_str(), BM_VectorEnv, id)
+        ->Arg(256)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("Session/" + id).c_str(), BM_Session, id)
         ->Arg(256)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("Grpc/" + id).c_str(), BM_Grpc, id)

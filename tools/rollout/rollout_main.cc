@@ -66,12 +66,10 @@ int main(int argc, char** argv) {
       return 2;
     }
     steps += n;
-    for (const auto& r : result.results()) {
-      if (r.terminal() || r.truncated()) {
-        ++episodes;
-        return_sum += r.episode_return();
-        goals += r.info().goal_scored();
-      }
+    for (int i : result.done_envs()) {
+      ++episodes;
+      return_sum += result.episode_returns(i);
+      goals += result.goals_scored(i);
     }
     const absl::Time now = absl::Now();
     if (now - last_print > absl::Seconds(1) || episodes >= target) {
