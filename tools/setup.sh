@@ -10,7 +10,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 packages=(
   build-essential cmake ninja-build pkg-config ccache
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libtorch-dev libabsl-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libtorch-dev libabsl-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
 )
 
 missing=()

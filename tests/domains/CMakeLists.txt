@@ -1,8 +1,4 @@
 # Domain tests: parity with the golden data, conformance over every registered domain.
-add_library(mpdqn_golden_testing STATIC golden.cc)
-target_link_libraries(mpdqn_golden_testing PUBLIC mpdqn::common protobuf::libprotobuf GTest::gtest)
-target_compile_definitions(mpdqn_golden_testing PUBLIC MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
 function(mpdqn_domain_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE mpdqn::domains mpdqn_golden_testing GTest::gtest_main)

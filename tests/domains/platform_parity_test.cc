@@ -7,7 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "env_server/domains/platform/platform_domain.h"
-#include "tests/domains/golden.h"
+#include "tests/testing/golden.h"
 
 namespace mpdqn::testing {
 namespace {

@@ -1,4 +1,4 @@
-#include "tests/domains/golden.h"
+#include "tests/testing/golden.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/util/json_util.h"
+#include "zlib.h"
 
 namespace mpdqn::testing {
 
@@ -53,6 +54,24 @@ std::vector<Struct> ReadJsonLines(const std::string& path) {
     out.push_back(std::move(s));
   }
   return out;
+}
+
+Struct ReadJson(const std::string& path) {
+  Struct s;
+  gzFile f = gzopen(path.c_str(), "rb");  // reads plain files too
+  if (f == nullptr) {
+    ADD_FAILURE() << "cannot open " << path;
+    return s;
+  }
+  std::string text;
+  char buf[1 << 16];
+  int n;
+  while ((n = gzread(f, buf, sizeof(buf))) > 0) text.append(buf, n);
+  gzclose(f);
+  google::protobuf::util::JsonParseOptions options;
+  auto status = google::protobuf::util::JsonStringToMessage(text, &s, options);
+  if (!status.ok()) ADD_FAILURE() << path << ": " << status.ToString();
+  return s;
 }
 
 const Value& Field(const Struct& s, const std::string& key) {

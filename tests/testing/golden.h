@@ -23,6 +23,8 @@ std::string GoldenDir();
 std::vector<std::string> ListFiles(const std::string& dir, const std::string& suffix);
 // One Struct per line; aborts the test (via gtest ADD_FAILURE + empty result) on parse errors.
 std::vector<Struct> ReadJsonLines(const std::string& path);
+// A whole JSON document (".gz" files are gunzipped first); ADD_FAILURE on errors.
+Struct ReadJson(const std::string& path);
 
 const Value& Field(const Struct& s, const std::string& key);
 double Num(const Struct& s, const std::string& key);

@@ -1,0 +1,166 @@
+#include "common/nets/policy.h"
+
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "common/status.h"
+
+namespace mpdqn::nets {
+
+absl::StatusOr<Algorithm> ParseAlgorithm(const std::string& name) {
+  if (name == "pdqn") return Algorithm::kPdqn;
+  if (name == "mpdqn") return Algorithm::kMpdqn;
+  if (name == "spdqn") return Algorithm::kSpdqn;
+  if (name == "paddpg") return Algorithm::kPaddpg;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown algorithm '", name, "' (pdqn, mpdqn, spdqn, paddpg)"));
+}
+
+const char* AlgorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::kPdqn: return "pdqn";
+    case Algorithm::kMpdqn: return "mpdqn";
+    case Algorithm::kSpdqn: return "spdqn";
+    case Algorithm::kPaddpg: return "paddpg";
+  }
+  return "?";
+}
+
+QHead HeadOf(Algorithm a) {
+  switch (a) {
+    case Algorithm::kPdqn: return QHead::kSinglePass;
+    case Algorithm::kSpdqn: return QHead::kSplit;
+    default: return QHead::kMultiPass;
+  }
+}
+
+int64_t NetworkConfig::param_size() const {
+  return std::accumulate(param_sizes.begin(), param_sizes.end(), int64_t{0});
+}
+
+absl::Status NetworkConfig::Validate() const {
+  if (state_size <= 0) return absl::InvalidArgumentError("state_size must be positive");
+  if (param_sizes.size() < 2) return absl::InvalidArgumentError("need at least two actions");
+  for (int64_t p : param_sizes) {
+    if (p < 0) return absl::InvalidArgumentError("negative parameter block size");
+  }
+  for (const auto* layers : {&q_hidden, &actor_hidden}) {
+    for (int64_t h : *layers) {
+      if (h <= 0) return absl::InvalidArgumentError("hidden layer sizes must be positive");
+    }
+  }
+  if (algorithm == Algorithm::kPaddpg && actor_hidden.empty()) {
+    return absl::InvalidArgumentError("PA-DDPG needs at least one actor hidden layer");
+  }
+  const size_t pw = static_cast<size_t>(param_size() * state_size);
+  if (!passthrough_weight.empty() && passthrough_weight.size() != pw) {
+    return absl::InvalidArgumentError(absl::StrCat("passthrough_weight needs ", pw, " values, got ",
+                                                   passthrough_weight.size()));
+  }
+  if (!passthrough_bias.empty() &&
+      passthrough_bias.size() != static_cast<size_t>(param_size())) {
+    return absl::InvalidArgumentError(absl::StrCat("passthrough_bias needs ", param_size(),
+                                                   " values, got ", passthrough_bias.size()));
+  }
+  return absl::OkStatus();
+}
+
+PolicyNetworksImpl::PolicyNetworksImpl(const NetworkConfig& c) : config_(c) {
+  MPDQN_CHECK_OK(c.Validate());
+  const int64_t p = c.param_size(), k = c.num_actions();
+  torch::Tensor pt_w = torch::zeros({p, c.state_size});
+  torch::Tensor pt_b = torch::zeros({p});
+  if (!c.passthrough_weight.empty()) {
+    pt_w = torch::tensor(c.passthrough_weight).reshape({p, c.state_size});
+  }
+  if (!c.passthrough_bias.empty()) pt_b = torch::tensor(c.passthrough_bias);
+  if (IsPdqnFamily(c.algorithm)) {
+    q_ = MakeQNetwork(QNetworkConfig{HeadOf(c.algorithm), c.state_size, c.param_sizes, c.q_hidden,
+                                     c.q_activation, c.q_output_std});
+    register_module("q", q_);
+    param_actor_ = register_module(
+        "param_actor",
+        ParamActor(ParamActorConfig{c.state_size, p, c.actor_hidden, c.actor_activation,
+                                    c.actor_output_std}));
+    param_actor_->SetPassthrough(pt_w, pt_b);
+  } else {
+    ddpg_actor_ = register_module(
+        "actor", DdpgActor(DdpgActorConfig{c.state_size, k, p, c.actor_hidden, c.actor_activation,
+                                           c.actor_output_std}));
+    ddpg_actor_->SetPassthrough(pt_w, pt_b);
+    critic_ = register_module(
+        "critic", DdpgCritic(DdpgCriticConfig{c.state_size, k, p, c.q_hidden, c.q_activation,
+                                              c.q_output_std}));
+  }
+}
+
+GreedyActions PolicyNetworksImpl::Act(const torch::Tensor& states) {
+  torch::NoGradGuard no_grad;
+  GreedyActions out;
+  if (IsPdqnFamily(config_.algorithm)) {
+    out.params = param_actor_->forward(states);
+    out.values = q_->forward(states, out.params);
+  } else {
+    auto [alpha, x] = ddpg_actor_->forward(states);
+    out.params = x;
+    out.values = alpha;
+  }
+  out.actions = out.values.argmax(1);
+  return out;
+}
+
+std::vector<torch::nn::Module*> PolicyNetworksImpl::ActingModules() {
+  if (IsPdqnFamily(config_.algorithm)) return {param_actor_.get(), q_.get()};
+  return {ddpg_actor_.get()};
+}
+
+std::vector<NamedTensor> ExportParameters(const std::vector<torch::nn::Module*>& modules) {
+  std::vector<NamedTensor> out;
+  for (size_t m = 0; m < modules.size(); ++m) {
+    for (const auto& item : modules[m]->named_parameters()) {
+      torch::Tensor t = item.value().detach().to(torch::kCPU).contiguous();
+      NamedTensor nt;
+      nt.name = absl::StrCat(m, ".", item.key());
+      nt.shape = t.sizes().vec();
+      nt.data.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+      out.push_back(std::move(nt));
+    }
+  }
+  return out;
+}
+
+absl::Status ImportParameters(const std::vector<NamedTensor>& tensors,
+                              const std::vector<torch::nn::Module*>& modules) {
+  std::vector<torch::Tensor> targets;
+  std::vector<std::string> names;
+  for (size_t m = 0; m < modules.size(); ++m) {
+    for (const auto& item : modules[m]->named_parameters()) {
+      targets.push_back(item.value());
+      names.push_back(absl::StrCat(m, ".", item.key()));
+    }
+  }
+  if (targets.size() != tensors.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("expected ", targets.size(), " tensors, got ",
+                                                   tensors.size()));
+  }
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const NamedTensor& t = tensors[i];
+    if (t.name != names[i]) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("tensor ", i, " is '", t.name, "', expected '", names[i], "'"));
+    }
+    if (t.shape != targets[i].sizes().vec() ||
+        static_cast<int64_t>(t.data.size()) != targets[i].numel()) {
+      return absl::InvalidArgumentError(absl::StrCat("tensor '", t.name, "' has the wrong shape"));
+    }
+  }
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    torch::Tensor src = torch::from_blob(const_cast<float*>(tensors[i].data.data()),
+                                         targets[i].sizes(), torch::kFloat32);
+    targets[i].copy_(src);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace mpdqn::nets

@@ -1,0 +1,3 @@
+# learner/: replay memory, agents (and, later, the learner service and binary).
+add_subdirectory(replay)
+add_subdirectory(agents)

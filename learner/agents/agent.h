@@ -1,0 +1,110 @@
+// Agents: one P-DQN-family agent (P-DQN, MP-DQN, SP-DQN — the Q head is the only difference)
+// and a PA-DDPG agent, doing exactly the updates of ../shared/spec/algorithms.md: one-step or
+// mixed n-step targets (β), Adam, global-norm clipping, inverting gradients, the parameter-loss
+// options, soft target updates. Built once by MakeAgent from an AgentConfig.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <torch/optim/adam.h>
+#include <torch/optim/optimizer.h>
+
+#include "absl/status/statusor.h"
+#include "common/nets/policy.h"
+#include "learner/replay/replay_memory.h"
+
+namespace mpdqn::learner {
+
+// How the parameter actor's objective weighs the K Q-values (P-DQN family, §5b).
+enum class ParamLossWeighting { kNone, kWeighted, kAverage, kRandomWeighted };
+absl::StatusOr<ParamLossWeighting> ParseWeighting(const std::string& name);
+
+struct AgentConfig {
+  nets::NetworkConfig networks;
+  int64_t batch_size = 128;
+  double gamma = 0.9;
+  double beta = 0.0;      // mixing of the Monte-Carlo return (0 = one-step target)
+  double lr_q = 1e-3;     // Q-network (P-DQN family) / critic (PA-DDPG)
+  double lr_actor = 1e-4; // parameter actor / actor
+  double tau_q = 0.1;
+  double tau_actor = 0.001;
+  double clip_grad = 10.0;  // global norm; <= 0 disables
+  double adam_beta1 = 0.9, adam_beta2 = 0.999, adam_eps = 1e-8;
+  // P-DQN family parameter-actor loss options (default: none / all K Q-values / off).
+  ParamLossWeighting weighting = ParamLossWeighting::kNone;
+  bool indexed = false;
+  bool zero_index_gradients = false;
+  bool inverting_gradients = true;  // the reference always inverts (its flag is ignored)
+  absl::Status Validate() const;
+};
+
+struct UpdateStats {
+  double q_loss = 0.0;           // TD loss of the Q-network / critic
+  double actor_objective = 0.0;  // J of the parameter-actor / actor step
+  double q_grad_norm = 0.0;
+  double actor_grad_norm = 0.0;
+};
+
+// Intermediate tensors of one update, keyed like the golden files ("q_step.target",
+// "actor_step.delta_a", "q_step.grads.0", ...). Tests only.
+struct UpdateTrace {
+  std::map<std::string, torch::Tensor> values;
+  // Input: use these K weights for kRandomWeighted instead of drawing them.
+  std::vector<double> random_weights;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+
+  // One update from a minibatch (any device; moved to the agent's).
+  virtual UpdateStats Update(const Batch& batch, UpdateTrace* trace = nullptr) = 0;
+
+  nets::PolicyNetworks& online() { return online_; }
+  nets::PolicyNetworks& target() { return target_; }
+  const AgentConfig& config() const { return config_; }
+  const torch::Device& device() const { return device_; }
+  int64_t updates() const { return updates_; }
+
+  // Copies the online networks into the targets (after loading initial weights).
+  void SyncTargets();
+  // Checkpoint of networks, optimiser state and the update count (not atomic by itself).
+  absl::Status Save(const std::string& path);
+  absl::Status Load(const std::string& path);
+
+ protected:
+  Agent(const AgentConfig& config, torch::Device device, uint64_t seed);
+  virtual std::vector<torch::optim::Optimizer*> optimizers() = 0;
+
+  AgentConfig config_;
+  torch::Device device_;
+  nets::PolicyNetworks online_{nullptr}, target_{nullptr};
+  std::mt19937_64 rng_;
+  int64_t updates_ = 0;
+};
+
+std::unique_ptr<Agent> MakeAgent(const AgentConfig& config, torch::Device device, uint64_t seed);
+
+// Inverting gradients (Hausknecht & Stone): δ·(max − v)/(max − min) where δ > 0, else
+// δ·(v − min)/(max − min), element-wise; bounds broadcast over the rows.
+torch::Tensor InvertGradients(const torch::Tensor& delta, const torch::Tensor& values,
+                              const torch::Tensor& low, const torch::Tensor& high);
+
+// Building blocks the agents share.
+namespace agent_internal {
+torch::optim::AdamOptions AdamFor(const AgentConfig& config, double lr);
+// trace->values[key] = a CPU copy of t (no-op without a trace).
+void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t);
+// Clips the global gradient norm of `params` to max_norm as the reference does (gradients are
+// always scaled by min(1, max_norm / (norm + 1e-6))), unless max_norm <= 0; traces the norm,
+// the coefficient and the gradients Adam will use under `prefix`. Returns the norm.
+double ClipAndTrace(const std::vector<torch::Tensor>& params, double max_norm, UpdateTrace* trace,
+                    const std::string& prefix);
+}  // namespace agent_internal
+
+}  // namespace mpdqn::learner

@@ -1,0 +1,26 @@
+// PaddpgAgent: PA-DDPG (Hausknecht & Stone) as in algorithms.md §7 — critic on (s, α, x),
+// actor ascending the critic through inverted gradients, soft updates actor then critic.
+#pragma once
+
+#include <torch/optim/adam.h>
+
+#include "learner/agents/agent.h"
+
+namespace mpdqn::learner {
+
+class PaddpgAgent final : public Agent {
+ public:
+  PaddpgAgent(const AgentConfig& config, torch::Device device, uint64_t seed);
+  UpdateStats Update(const Batch& batch, UpdateTrace* trace = nullptr) override;
+
+ private:
+  std::vector<torch::optim::Optimizer*> optimizers() override {
+    return {&opt_critic_, &opt_actor_};
+  }
+
+  torch::optim::Adam opt_critic_;
+  torch::optim::Adam opt_actor_;
+  torch::Tensor low_, high_;  // [K + P]: α and x bounds, all (−1, 1)
+};
+
+}  // namespace mpdqn::learner

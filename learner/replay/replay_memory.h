@@ -1,0 +1,80 @@
+// ReplayMemory: a fixed-capacity ring buffer of transitions (s, a, x, α, r, s', d, G) in
+// contiguous float storage, filled a whole episode at a time (the Monte-Carlo return G of
+// every step is computed on insertion), sampled uniformly with replacement straight into
+// preallocated batch tensors.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <torch/types.h>
+
+#include "absl/status/status.h"
+#include "common/episode.h"
+
+namespace mpdqn::learner {
+
+struct ReplayConfig {
+  int64_t capacity = 10000;
+  int32_t observation_size = 0;
+  int32_t parameter_size = 0;
+  int32_t score_size = 0;     // K for PA-DDPG, else 0
+  double gamma = 0.99;        // for the Monte-Carlo returns
+  double reward_scale = 1.0;  // applied to rewards before storing (Goal: 1/50)
+  // Reference quirks, off by default (algorithms.md §11):
+  bool truncation_as_terminal = false;  // store time-limit ends as terminal (no bootstrap)
+  bool store_all_nonterminal = false;   // PA-DDPG: every transition stored with d = 0
+  bool first_return_zero = false;       // n-step driver: G_0 = 0 for episodes of ≥ 2 steps
+  absl::Status Validate() const;
+};
+
+// A minibatch (B rows) on the CPU; Batch::To moves it.
+struct Batch {
+  torch::Tensor states;       // [B, S]
+  torch::Tensor actions;      // [B] int64
+  torch::Tensor params;       // [B, P]
+  torch::Tensor scores;       // [B, K] (PA-DDPG) or undefined
+  torch::Tensor rewards;      // [B] (scaled)
+  torch::Tensor next_states;  // [B, S]
+  torch::Tensor terminals;    // [B] 1.0 / 0.0 as stored
+  torch::Tensor returns;      // [B] Monte-Carlo returns (scaled rewards)
+  int64_t size() const { return states.defined() ? states.size(0) : 0; }
+  Batch To(const torch::Device& device) const;
+};
+
+class ReplayMemory {
+ public:
+  explicit ReplayMemory(const ReplayConfig& config);
+
+  // Validates the episode's sizes against the config (InvalidArgument, nothing stored), then
+  // appends its transitions, overwriting the oldest when full.
+  absl::Status InsertEpisode(const Episode& episode);
+
+  int64_t size() const { return size_; }
+  int64_t capacity() const { return config_.capacity; }
+  int64_t inserted_total() const { return inserted_; }
+  int64_t bytes() const;
+  const ReplayConfig& config() const { return config_; }
+
+  // B indices uniform on [0, size) with replacement, gathered into `out` (tensors reused when
+  // their shape already fits). size() must be > 0.
+  void Sample(int64_t batch_size, std::mt19937_64& rng, Batch* out) const;
+  // Gathers the given ring indices (tests, parity).
+  void Gather(const std::vector<int64_t>& indices, Batch* out) const;
+
+  // Direct access to a stored transition's return (tests).
+  float stored_return(int64_t i) const { return returns_[i]; }
+  float stored_terminal(int64_t i) const { return terminals_[i]; }
+
+ private:
+  void EnsureBatch(int64_t b, Batch* out) const;
+
+  ReplayConfig config_;
+  int64_t size_ = 0, next_ = 0, inserted_ = 0;
+  std::vector<float> states_, next_states_, params_, scores_, rewards_, terminals_, returns_;
+  std::vector<int64_t> actions_;
+  mutable std::vector<int64_t> index_scratch_;
+};
+
+}  // namespace mpdqn::learner

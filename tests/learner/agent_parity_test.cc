@@ -1,0 +1,339 @@
+// Parity of the agents with the reference's updates, case by case from
+// $MPDQN_GOLDEN_DIR/agents (default ../shared/golden/agents): load the recorded initial
+// weights, run the recorded minibatches through Agent::Update, and compare every recorded
+// intermediate, the gradients, the weights after each update, the greedy probes and the
+// Jacobian ∂Q/∂x. Tolerances (those of the golden README, "recommended"):
+//   weights, element-wise:           |a − b| ≤ 2e−6 + 1e−5·|b|
+//   every other tensor or scalar:    |a − b| ≤ 1e−4·max|b| over the tensor
+//   MP-DQN / SP-DQN off-block ∂Q_k/∂x_j: exactly 0; probe actions equal (unless the recorded
+//   top-2 margin is below the Q tolerance).
+// The runs use the reference's compatibility options where the recording needs them (PA-DDPG
+// stored terminals are taken from the file, i.e. all zero; n-step returns from the file).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <torch/autograd.h>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "learner/agents/agent.h"
+#include "tests/testing/golden.h"
+
+namespace mpdqn::testing {
+namespace {
+
+using learner::Agent;
+using learner::AgentConfig;
+using learner::Batch;
+
+std::vector<int64_t> Ints(const Value& v) {
+  std::vector<int64_t> out;
+  for (double d : Nums(v)) out.push_back(static_cast<int64_t>(d));
+  return out;
+}
+
+torch::Tensor ArrayTensor(const Value& v) {
+  const Struct& s = v.struct_value();
+  std::vector<float> data;
+  for (double d : Nums(s, "data")) data.push_back(static_cast<float>(d));
+  return torch::tensor(data).reshape(Ints(Field(s, "shape")));
+}
+
+torch::Tensor ScalarOrArray(const Value& v) {
+  if (v.has_number_value()) return torch::tensor(static_cast<float>(v.number_value()));
+  return ArrayTensor(v);
+}
+
+// Copies a recorded tensor list into `module`'s parameters, by position, shapes checked.
+void LoadInto(const ListValue& list, torch::nn::Module& module) {
+  auto params = module.parameters();
+  ASSERT_EQ(static_cast<size_t>(list.values_size()), params.size());
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < params.size(); ++i) {
+    const Struct& t = list.values(i).struct_value();
+    torch::Tensor src = ArrayTensor(list.values(i));
+    ASSERT_EQ(src.sizes(), params[i].sizes()) << Str(t, "name");
+    ASSERT_EQ(Bool(t, "trainable"), params[i].requires_grad()) << Str(t, "name");
+    params[i].copy_(src);
+  }
+}
+
+struct Tolerance {
+  double worst = 0.0;  // largest error / allowed seen
+  void Note(double error, double allowed) {
+    worst = std::max(worst, allowed > 0 ? error / allowed : (error > 0 ? INFINITY : 0.0));
+  }
+};
+
+// "other tensor" rule: |a − b| ≤ 1e−4·max|b|.
+void ExpectClose(const std::string& what, const torch::Tensor& got_in, const torch::Tensor& want,
+                 Tolerance* tol) {
+  if (got_in.numel() != want.numel()) {
+    ADD_FAILURE() << what << ": " << got_in.numel() << " values, recorded " << want.numel();
+    return;
+  }
+  torch::Tensor got = got_in.to(torch::kFloat32).reshape(want.sizes());
+  const double scale = want.abs().max().item<double>();
+  const double allowed = 1e-4 * scale;
+  const double error = (got - want).abs().max().item<double>();
+  tol->Note(error, allowed);
+  EXPECT_LE(error, allowed) << what << ": max |diff| " << error << " (scale " << scale << ")";
+}
+
+// Weight rule: |a − b| ≤ 2e−6 + 1e−5·|b|; full tensors or the recorded summary samples.
+void ExpectWeights(const std::string& what, const ListValue& list, torch::nn::Module& module,
+                   Tolerance* tol) {
+  auto params = module.parameters();
+  ASSERT_EQ(static_cast<size_t>(list.values_size()), params.size()) << what;
+  for (size_t i = 0; i < params.size(); ++i) {
+    const Struct& t = list.values(i).struct_value();
+    const std::string name = absl::StrCat(what, ".", Str(t, "name"));
+    torch::Tensor got = params[i].detach().to(torch::kCPU).flatten();
+    torch::Tensor want, sel;
+    if (Has(t, "data")) {
+      want = ArrayTensor(list.values(i)).flatten();
+      sel = got;
+    } else {
+      const Struct& summary = Obj(t, "summary");
+      const int64_t numel = static_cast<int64_t>(Num(summary, "numel"));
+      std::vector<float> sample;
+      for (double d : Nums(summary, "sample")) sample.push_back(static_cast<float>(d));
+      std::vector<int64_t> idx;
+      for (size_t k = 0; k < sample.size(); ++k) idx.push_back(k * numel / sample.size());
+      want = torch::tensor(sample);
+      sel = got.index_select(0, torch::tensor(idx));
+      const double sum_sq = got.to(torch::kFloat64).pow(2).sum().item<double>();
+      EXPECT_NEAR(sum_sq, Num(summary, "sum_sq"), 1e-4 * std::fabs(Num(summary, "sum_sq")) + 1e-9)
+          << name;
+    }
+    const torch::Tensor allowed = 2e-6 + 1e-5 * want.abs();
+    const torch::Tensor error = (sel - want).abs();
+    const double ratio = (error / allowed).max().item<double>();
+    tol->Note(ratio, 1.0);
+    EXPECT_LE(ratio, 1.0) << name << ": worst error/allowed " << ratio;
+  }
+}
+
+AgentConfig ConfigFrom(const Struct& root) {
+  const Struct& c = Obj(root, "config");
+  const std::string algorithm = Str(root, "algorithm");
+  AgentConfig a;
+  nets::NetworkConfig& n = a.networks;
+  const std::string base = algorithm.substr(0, algorithm.find("_nstep"));
+  n.algorithm = nets::ParseAlgorithm(base).value();
+  n.state_size = static_cast<int64_t>(Num(c, "state_dim"));
+  n.param_sizes = Ints(Field(c, "param_sizes"));
+  auto act = [](const std::string& s) {
+    return s == "relu" ? nets::Activation::kReLU : nets::Activation::kLeakyReLU;
+  };
+  a.batch_size = static_cast<int64_t>(Num(c, "batch_size"));
+  a.gamma = Num(c, "gamma");
+  a.beta = Field(c, "beta").has_null_value() ? 0.0 : Num(c, "beta");
+  a.clip_grad = Num(c, "clip_grad");
+  if (nets::IsPdqnFamily(n.algorithm)) {
+    n.q_hidden = Ints(Field(c, "q_hidden_layers"));
+    n.actor_hidden = Ints(Field(c, "param_hidden_layers"));
+    n.q_activation = act(Str(c, "q_activation"));
+    n.actor_activation = act(Str(c, "param_activation"));
+    a.lr_q = Num(Obj(c, "adam_actor"), "lr");
+    a.lr_actor = Num(Obj(c, "adam_actor_param"), "lr");
+    a.tau_q = Num(c, "tau_actor");
+    a.tau_actor = Num(c, "tau_actor_param");
+    a.indexed = Bool(c, "indexed");
+    a.zero_index_gradients = Bool(c, "zero_index_gradients");
+    if (Bool(c, "weighted")) {
+      a.weighting = learner::ParamLossWeighting::kWeighted;
+    } else if (Bool(c, "average")) {
+      a.weighting = learner::ParamLossWeighting::kAverage;
+    } else if (Bool(c, "random_weighted")) {
+      a.weighting = learner::ParamLossWeighting::kRandomWeighted;
+    }
+    const Struct& adam = Obj(c, "adam_actor");
+    a.adam_beta1 = Nums(adam, "betas")[0];
+    a.adam_beta2 = Nums(adam, "betas")[1];
+    a.adam_eps = Num(adam, "eps");
+  } else {
+    n.actor_hidden = Ints(Field(c, "hidden_layers"));
+    n.q_hidden = Ints(Field(c, "critic_hidden_layers"));
+    n.actor_activation = act(Str(c, "activation"));
+    n.q_activation = act(Str(c, "critic_activation"));
+    a.lr_q = Num(Obj(c, "adam_critic"), "lr");
+    a.lr_actor = Num(Obj(c, "adam_actor"), "lr");
+    a.tau_q = Num(c, "tau_critic");
+    a.tau_actor = Num(c, "tau_actor");
+  }
+  return a;
+}
+
+Batch BatchFrom(const Struct& replay, const std::vector<int64_t>& idx, bool paddpg, int64_t k) {
+  const torch::Tensor index = torch::tensor(idx);
+  auto rows = [&](const char* key) { return ArrayTensor(Field(replay, key)).index_select(0, index); };
+  Batch b;
+  b.states = rows("states");
+  const torch::Tensor actions = rows("actions");
+  if (paddpg) {
+    b.scores = actions.slice(1, 0, k).contiguous();
+    b.params = actions.slice(1, k, actions.size(1)).contiguous();
+    b.actions = b.scores.argmax(1);
+  } else {
+    b.actions = actions.select(1, 0).to(torch::kInt64);
+    b.params = actions.slice(1, 1, actions.size(1)).contiguous();
+  }
+  b.rewards = rows("rewards").flatten();
+  b.next_states = rows("next_states");
+  b.terminals = rows("terminals").flatten();
+  b.returns = Has(replay, "n_step_returns") ? rows("n_step_returns").flatten()
+                                            : torch::zeros_like(b.rewards);
+  return b;
+}
+
+// ∂Q(s, x)_k / ∂x → [N, K, P].
+torch::Tensor Jacobian(nets::QNetwork& q, const torch::Tensor& s, const torch::Tensor& x0) {
+  torch::Tensor x = x0.clone().set_requires_grad(true);
+  const torch::Tensor values = q.forward(s, x);
+  std::vector<torch::Tensor> rows;
+  for (int64_t k = 0; k < values.size(1); ++k) {
+    rows.push_back(torch::autograd::grad({values.select(1, k).sum()}, {x}, {}, true)[0]);
+  }
+  return torch::stack(rows, 1);
+}
+
+std::vector<std::string> CaseFiles() {
+  std::vector<std::string> out;
+  for (const auto& f : ListFiles(GoldenDir() + "/agents", ".json")) {
+    if (!absl::EndsWith(f, "/index.json")) out.push_back(f);
+  }
+  for (const auto& f : ListFiles(GoldenDir() + "/agents", ".json.gz")) out.push_back(f);
+  return out;
+}
+
+TEST(AgentGolden, FilesArePresent) {
+  ASSERT_GE(CaseFiles().size(), 1u) << "no agent golden files in " << GoldenDir() << "/agents";
+}
+
+class AgentParity : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AgentParity, UpdatesMatchTheReference) {
+  torch::set_num_threads(1);
+  const Struct root = ReadJson(GetParam());
+  ASSERT_EQ(Str(root, "format"), "pyref-agent-golden/1");
+  const AgentConfig config = ConfigFrom(root);
+  const bool paddpg = !nets::IsPdqnFamily(config.networks.algorithm);
+  const int64_t k = config.networks.num_actions();
+  std::unique_ptr<Agent> agent = learner::MakeAgent(config, torch::kCPU, 1);
+  const Struct& init = Obj(root, "init");
+  if (paddpg) {
+    LoadInto(Field(init, "actor").list_value(), *agent->online()->ddpg_actor());
+    LoadInto(Field(init, "critic").list_value(), *agent->online()->critic());
+  } else {
+    LoadInto(Field(init, "actor").list_value(), agent->online()->q());
+    LoadInto(Field(init, "actor_param").list_value(), *agent->online()->param_actor());
+  }
+  agent->SyncTargets();
+  Tolerance tol;
+
+  // Probes and Jacobian before any update.
+  const Struct& probes = Obj(root, "probes");
+  const torch::Tensor probe_states = ArrayTensor(Field(probes, "states"));
+  auto check_probes = [&](const Struct& rec, const std::string& when) {
+    const nets::GreedyActions g = agent->online()->Act(probe_states);
+    const std::vector<int64_t> want = Ints(Field(rec, "action"));
+    const std::vector<double> margin = Nums(rec, "top2_margin");
+    ExpectClose(when + ".action_parameters", g.params, ArrayTensor(Field(rec, "action_parameters")),
+                &tol);
+    const torch::Tensor want_values = ArrayTensor(Field(rec, paddpg ? "actions" : "q_values"));
+    ExpectClose(when + ".values", g.values, want_values, &tol);
+    const double q_tol = 1e-4 * want_values.abs().max().item<double>();
+    for (size_t i = 0; i < want.size(); ++i) {
+      if (margin[i] > q_tol) EXPECT_EQ(g.actions[i].item<int64_t>(), want[i]) << when << " probe " << i;
+    }
+  };
+  check_probes(Obj(probes, "before"), "probes.before");
+  const bool has_jacobian = Has(root, "jacobian");
+  auto check_jacobian = [&](const std::string& key) {
+    if (!has_jacobian) return;
+    const Struct& jac = Obj(root, "jacobian");
+    const Struct& rec = Obj(jac, key);
+    const torch::Tensor j = Jacobian(agent->online()->q(), ArrayTensor(Field(jac, "states")),
+                                     ArrayTensor(Field(jac, "x")));
+    ExpectClose("jacobian." + key + ".q",
+                agent->online()->q().forward(ArrayTensor(Field(jac, "states")),
+                                             ArrayTensor(Field(jac, "x"))),
+                ArrayTensor(Field(rec, "q")), &tol);
+    ExpectClose("jacobian." + key + ".dq_dx", j, ArrayTensor(Field(rec, "dq_dx")), &tol);
+  };
+  check_jacobian("init");
+
+  // The three recorded updates.
+  const Struct& replay = Obj(root, "replay");
+  const char* q_step = paddpg ? "critic_step" : "q_step";
+  for (const Value& uv : Field(root, "updates").list_value().values()) {
+    const Struct& u = uv.struct_value();
+    const std::string where = absl::StrCat("update ", Num(u, "update"));
+    learner::UpdateTrace trace;
+    const Struct& actor_rec = Obj(u, "actor_step");
+    if (Has(actor_rec, "random_weights_raw_float64")) {
+      trace.random_weights = Nums(actor_rec, "random_weights_raw_float64");
+    }
+    const Batch batch = BatchFrom(replay, Ints(Field(Obj(u, "batch_indices"), "data")), paddpg, k);
+    agent->Update(batch, &trace);
+    for (const char* step : {q_step, "actor_step"}) {
+      const Struct& rec = Obj(u, step);
+      for (const auto& [key, value] : rec.fields()) {
+        if (key == "clipped" || key == "random_weights_raw_float64") continue;
+        const std::string name = absl::StrCat(step, ".", key);
+        if (key == "grads") {
+          const auto& list = value.list_value();
+          for (int i = 0; i < list.values_size(); ++i) {
+            const Struct& g = list.values(i).struct_value();
+            const std::string gname = absl::StrCat(name, ".", i);
+            ASSERT_TRUE(trace.values.count(gname)) << where << " " << gname;
+            if (Has(g, "data")) {
+              ExpectClose(where + " " + gname, trace.values[gname], ArrayTensor(list.values(i)), &tol);
+            } else {
+              const Struct& summary = Obj(g, "summary");
+              const double sum_sq =
+                  trace.values[gname].to(torch::kFloat64).pow(2).sum().item<double>();
+              EXPECT_NEAR(sum_sq, Num(summary, "sum_sq"), 2e-4 * Num(summary, "sum_sq") + 1e-12)
+                  << where << " " << gname;
+            }
+          }
+          continue;
+        }
+        if (key == "loss_weights" && config.weighting == learner::ParamLossWeighting::kNone) continue;
+        ASSERT_TRUE(trace.values.count(name)) << where << ": no traced value for " << name;
+        ExpectClose(where + " " + name, trace.values[name], ScalarOrArray(value), &tol);
+      }
+    }
+    const Struct& after = Obj(u, "weights_after");
+    if (paddpg) {
+      ExpectWeights(where + " actor", Field(after, "actor").list_value(), *agent->online()->ddpg_actor(), &tol);
+      ExpectWeights(where + " actor_target", Field(after, "actor_target").list_value(), *agent->target()->ddpg_actor(), &tol);
+      ExpectWeights(where + " critic", Field(after, "critic").list_value(), *agent->online()->critic(), &tol);
+      ExpectWeights(where + " critic_target", Field(after, "critic_target").list_value(), *agent->target()->critic(), &tol);
+    } else {
+      ExpectWeights(where + " actor", Field(after, "actor").list_value(), agent->online()->q(), &tol);
+      ExpectWeights(where + " actor_target", Field(after, "actor_target").list_value(), agent->target()->q(), &tol);
+      ExpectWeights(where + " actor_param", Field(after, "actor_param").list_value(), *agent->online()->param_actor(), &tol);
+      ExpectWeights(where + " actor_param_target", Field(after, "actor_param_target").list_value(), *agent->target()->param_actor(), &tol);
+    }
+  }
+  EXPECT_EQ(agent->updates(), 3);
+  check_probes(Obj(probes, "after"), "probes.after");
+  check_jacobian("after_updates");
+  std::printf("[parity] %s: worst error / tolerance = %.3g\n", GetParam().c_str(), tol.worst);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCases, AgentParity, ::testing::ValuesIn(CaseFiles()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param.substr(info.param.rfind('/') + 1);
+                           name = name.substr(0, name.find('.'));
+                           for (char& c : name)
+                             if (!isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(AgentParity);
+
+}  // namespace
+}  // namespace mpdqn::testing
