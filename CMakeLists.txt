@@ -34,6 +34,7 @@ include(cmake/mpdqn_proto.cmake)
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(env_server)
+add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(tools)
 

@@ -1,3 +1,4 @@
 # learner/: replay memory, agents (and, later, the learner service and binary).
 add_subdirectory(replay)
 add_subdirectory(agents)
+add_subdirectory(training)

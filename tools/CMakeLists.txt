@@ -1,5 +1,6 @@
 # tools/: command-line programs (rollout, benchmarks, ...). No library code others depend on.
 add_subdirectory(rollout)
+add_subdirectory(train)
 if(MPDQN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,44 @@
+// BatchedEnvironment: N environments stepped together through the EnvService message types,
+// whether they live in this process (LocalEnvironment: an EnvSession, the env server's own
+// session logic without transport) or in an env server (RemoteEnvironment, over gRPC).
+#pragma once
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "env_server/env_session.h"
+#include "mpdqn/v1/env_service.pb.h"
+
+namespace mpdqn::actor {
+
+class BatchedEnvironment {
+ public:
+  virtual ~BatchedEnvironment() = default;
+  // The spec and first observations, as the session's open response gave them.
+  virtual const v1::OpenSessionResponse& opened() const = 0;
+  virtual absl::Status Step(const v1::StepRequest& request, v1::StepResponse* response) = 0;
+
+  const v1::DomainSpec& spec() const { return opened().spec(); }
+  int num_envs() const {
+    return opened().observations_size() / opened().spec().observation_size();
+  }
+};
+
+// In-process environments through EnvSession (no RPC).
+class LocalEnvironment final : public BatchedEnvironment {
+ public:
+  static absl::StatusOr<std::unique_ptr<LocalEnvironment>> Open(
+      const v1::OpenSessionRequest& open);
+  const v1::OpenSessionResponse& opened() const override { return opened_; }
+  absl::Status Step(const v1::StepRequest& request, v1::StepResponse* response) override;
+
+ private:
+  LocalEnvironment();
+  EnvServerStats stats_;
+  EnvSession session_;
+  v1::OpenSessionResponse opened_;
+  v1::SessionRequest request_;
+  v1::SessionResponse response_;
+};
+
+}  // namespace mpdqn::actor

@@ -1,0 +1,113 @@
+#include "actor/policy_actor.h"
+
+#include <torch/types.h>
+
+#include "common/status.h"
+
+namespace mpdqn::actor {
+namespace {
+
+std::vector<int> Offsets(const v1::DomainSpec& spec) {
+  std::vector<int> o = {0};
+  for (const auto& a : spec.actions()) o.push_back(o.back() + a.parameters_size());
+  return o;
+}
+
+}  // namespace
+
+PolicyActor::PolicyActor(nets::PolicyNetworks policy, const v1::OpenSessionResponse& opened,
+                         const ExplorationConfig& exploration, uint64_t seed)
+    : policy_(std::move(policy)),
+      num_envs_(opened.observations_size() / opened.spec().observation_size()),
+      obs_size_(opened.spec().observation_size()),
+      param_size_(opened.spec().parameter_size()),
+      num_actions_(opened.spec().actions_size()),
+      paddpg_(!nets::IsPdqnFamily(policy_->config().algorithm)),
+      explorer_(exploration, num_envs_, Offsets(opened.spec()), paddpg_, seed) {
+  MPDQN_CHECK(policy_->config().state_size == obs_size_);
+  MPDQN_CHECK(policy_->config().param_size() == param_size_);
+  MPDQN_CHECK(policy_->config().num_actions() == num_actions_);
+  building_.resize(num_envs_);
+  actions_.resize(num_envs_);
+  params_.resize(static_cast<size_t>(num_envs_) * param_size_);
+  scores_.resize(static_cast<size_t>(num_envs_) * num_actions_);
+  Begin(std::vector<float>(opened.observations().begin(), opened.observations().end()));
+}
+
+void PolicyActor::StartEpisode(int env, const float* observation) {
+  Episode& e = building_[env];
+  e = Episode();
+  e.observation_size = obs_size_;
+  e.parameter_size = param_size_;
+  e.score_size = paddpg_ ? num_actions_ : 0;
+  e.observations.assign(observation, observation + obs_size_);
+}
+
+void PolicyActor::Begin(const std::vector<float>& observations) {
+  MPDQN_CHECK(static_cast<int>(observations.size()) == num_envs_ * obs_size_);
+  observations_ = observations;
+  for (int i = 0; i < num_envs_; ++i) StartEpisode(i, &observations_[i * obs_size_]);
+}
+
+void PolicyActor::Act(double epsilon, v1::StepRequest* request) {
+  const torch::Tensor states =
+      torch::from_blob(observations_.data(), {num_envs_, obs_size_}, torch::kFloat32)
+          .to(policy_->parameters().front().device());
+  nets::GreedyActions g = policy_->Act(states);
+  const torch::Tensor actions = g.actions.to(torch::kCPU).contiguous();
+  const torch::Tensor params = g.params.to(torch::kCPU).contiguous();
+  const torch::Tensor values = g.values.to(torch::kCPU).contiguous();
+  std::copy(params.data_ptr<float>(), params.data_ptr<float>() + params_.size(), params_.begin());
+  if (paddpg_) {
+    std::copy(values.data_ptr<float>(), values.data_ptr<float>() + scores_.size(), scores_.begin());
+  }
+  const int64_t* a = actions.data_ptr<int64_t>();
+  request->clear_actions();
+  for (int i = 0; i < num_envs_; ++i) {
+    actions_[i] = static_cast<int>(a[i]);
+    float* x = &params_[static_cast<size_t>(i) * param_size_];
+    if (epsilon >= 0.0) explorer_.Explore(i, epsilon, &actions_[i], x, &scores_[i * num_actions_]);
+    v1::ParameterisedAction* pa = request->add_actions();
+    pa->set_action(actions_[i]);
+    pa->mutable_params()->Add(x, x + param_size_);
+  }
+}
+
+void PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finished,
+                          std::vector<std::pair<int, EpisodeSummary>>* summaries) {
+  MPDQN_CHECK(r.rewards_size() == num_envs_);
+  MPDQN_CHECK(r.observations_size() == num_envs_ * obs_size_);
+  int done_index = 0;
+  for (int i = 0; i < num_envs_; ++i) {
+    Episode& e = building_[i];
+    e.actions.push_back(actions_[i]);
+    const float* x = &params_[static_cast<size_t>(i) * param_size_];
+    e.params.insert(e.params.end(), x, x + param_size_);
+    if (paddpg_) {
+      const float* s = &scores_[static_cast<size_t>(i) * num_actions_];
+      e.scores.insert(e.scores.end(), s, s + num_actions_);
+    }
+    e.rewards.push_back(r.rewards(i));
+    const float* next = r.observations().data() + static_cast<size_t>(i) * obs_size_;
+    const bool done = r.terminals(i) || r.truncations(i);
+    if (!done) {
+      e.observations.insert(e.observations.end(), next, next + obs_size_);
+      continue;
+    }
+    MPDQN_CHECK(done_index < r.done_envs_size() && r.done_envs(done_index) == i);
+    const float* last = r.final_observations().data() + static_cast<size_t>(done_index) * obs_size_;
+    ++done_index;
+    e.observations.insert(e.observations.end(), last, last + obs_size_);
+    e.terminal = r.terminals(i);
+    if (summaries) {
+      summaries->push_back({i, EpisodeSummary{r.episode_returns(i), r.episode_lengths(i),
+                                              r.goals_scored(i), r.end_reasons(i)}});
+    }
+    if (finished) finished->push_back(std::move(e));
+    explorer_.EpisodeEnded(i);
+    StartEpisode(i, next);  // auto-reset: `next` is the new episode's first observation
+  }
+  observations_.assign(r.observations().begin(), r.observations().end());
+}
+
+}  // namespace mpdqn::actor

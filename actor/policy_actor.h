@@ -1,0 +1,57 @@
+// PolicyActor: acts for N environments with one batched forward pass of the policy networks
+// and per-environment exploration, and assembles the transitions into whole Episodes. The
+// same object drives in-process training (mpdqn-train, sharing the learner's online networks)
+// and actor processes (with their own copy, refreshed by weight pushes).
+#pragma once
+
+#include <vector>
+
+#include "actor/exploration.h"
+#include "common/episode.h"
+#include "common/nets/policy.h"
+#include "mpdqn/v1/env_service.pb.h"
+
+namespace mpdqn::actor {
+
+// What an episode's end reports (for progress, status and evaluation).
+struct EpisodeSummary {
+  double episode_return = 0.0;
+  int length = 0;
+  bool goal = false;
+  v1::EndReason end_reason = v1::END_REASON_UNSPECIFIED;
+};
+
+class PolicyActor {
+ public:
+  // `policy` is used, not copied (thread-compatibility is the caller's business).
+  PolicyActor(nets::PolicyNetworks policy, const v1::OpenSessionResponse& opened,
+              const ExplorationConfig& exploration, uint64_t seed);
+
+  // Observations after a (re)open: num_envs × observation_size.
+  void Begin(const std::vector<float>& observations);
+  // Fills `request` with one action per environment for the current observations: greedy
+  // when epsilon < 0 (no exploration at all), else ε-greedy with parameter noise.
+  void Act(double epsilon, v1::StepRequest* request);
+  // Consumes the step's results: appends every transition, moves each finished episode to
+  // `finished` (may be null: evaluation) and its summary to `summaries`.
+  void Observe(const v1::StepResponse& response, std::vector<Episode>* finished,
+               std::vector<std::pair<int, EpisodeSummary>>* summaries);
+
+  int num_envs() const { return num_envs_; }
+  nets::PolicyNetworks& policy() { return policy_; }
+
+ private:
+  void StartEpisode(int env, const float* observation);
+
+  nets::PolicyNetworks policy_;
+  const int num_envs_, obs_size_, param_size_, num_actions_;
+  const bool paddpg_;
+  Explorer explorer_;
+  std::vector<float> observations_;
+  std::vector<Episode> building_;
+  // Last chosen actions (per env), needed when the step's results come back.
+  std::vector<int> actions_;
+  std::vector<float> params_, scores_;
+};
+
+}  // namespace mpdqn::actor

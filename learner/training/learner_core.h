@@ -1,0 +1,64 @@
+// LearnerCore: replay memory + agent + the samples-per-insert rate limiter. Takes whole
+// episodes, says how many updates are owed, runs them. The single-process trainer and the
+// learner service both drive learning through this one object.
+#pragma once
+
+#include <memory>
+#include <random>
+
+#include "absl/status/statusor.h"
+#include "common/options.h"
+#include "learner/agents/agent.h"
+#include "learner/replay/replay_memory.h"
+
+namespace mpdqn::learner {
+
+struct LearnerCoreConfig {
+  AgentConfig agent;
+  ReplayConfig replay;
+  // Updates per inserted transition (the reference: 1). Samples per insert = this × batch.
+  double updates_per_transition = 1.0;
+  // Updates begin once this many transitions (and at least one batch) were inserted.
+  int64_t initial_memory_threshold = 0;
+  // Ignore the rate: update as fast as possible once the threshold is reached.
+  bool free_running = false;
+  uint64_t seed = 0;
+  absl::Status Validate() const;
+};
+
+// Reads updates_per_transition, initial_memory_threshold, free_running.
+absl::Status RateLimitFrom(OptionReader& options, LearnerCoreConfig* config);
+
+class LearnerCore {
+ public:
+  LearnerCore(const LearnerCoreConfig& config, torch::Device device);
+
+  absl::Status InsertEpisode(const Episode& episode);
+  // Updates the rate limiter allows now (free-running: 1 whenever the threshold is met).
+  int64_t UpdatesOwed() const;
+  bool ready() const;  // threshold met and replay non-empty
+  UpdateStats Update();
+  // Runs up to `max` owed updates; returns how many ran.
+  int64_t RunOwedUpdates(int64_t max = INT64_MAX);
+
+  Agent& agent() { return *agent_; }
+  const ReplayMemory& replay() const { return replay_; }
+  const LearnerCoreConfig& config() const { return config_; }
+  int64_t episodes_inserted() const { return episodes_; }
+  int64_t transitions_inserted() const { return replay_.inserted_total(); }
+  int64_t updates() const { return agent_->updates(); }
+  const UpdateStats& last_update() const { return last_; }
+  // Samples drawn per transition inserted, so far.
+  double samples_per_insert() const;
+
+ private:
+  LearnerCoreConfig config_;
+  ReplayMemory replay_;
+  std::unique_ptr<Agent> agent_;
+  std::mt19937_64 rng_;
+  Batch batch_;
+  int64_t episodes_ = 0;
+  UpdateStats last_;
+};
+
+}  // namespace mpdqn::learner
