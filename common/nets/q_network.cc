@@ -56,31 +56,27 @@ class SinglePassQNetwork final : public QNetwork {
 
 class MultiPassQNetwork final : public QNetwork {
  public:
-  explicit MultiPassQNetwork(const QNetworkConfig& c)
-      : QNetwork(c), mlp_(JointMlp(c)), offsets_(c.offsets()) {
+  explicit MultiPassQNetwork(const QNetworkConfig& c) : QNetwork(c), mlp_(JointMlp(c)) {
     register_module("mlp", mlp_);
+    // pass_mask[k, 0, j] = 1 if parameter j belongs to action k (block k keeps only x_k).
+    const std::vector<int64_t> o = c.offsets();
+    torch::Tensor mask = torch::zeros({c.num_actions(), 1, c.param_size()});
+    for (int64_t a = 0; a < c.num_actions(); ++a) mask[a].slice(1, o[a], o[a + 1]).fill_(1.0f);
+    mask_ = register_buffer("pass_mask", mask);
   }
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& params) override {
-    const int64_t b = state.size(0), k = config_.num_actions(), s = config_.state_size;
-    // [s, 0] repeated K times, then block k's parameters copied into rows kB..kB+B−1.
-    torch::Tensor x = torch::cat({state, torch::zeros_like(params)}, 1).repeat({k, 1});
-    for (int64_t a = 0; a < k; ++a) {
-      x.slice(0, a * b, (a + 1) * b)
-          .slice(1, s + offsets_[a], s + offsets_[a + 1])
-          .copy_(params.slice(1, offsets_[a], offsets_[a + 1]));
-    }
-    const torch::Tensor all = mlp_->forward(x);  // [K·B, K]
-    std::vector<torch::Tensor> diagonal;
-    diagonal.reserve(k);
-    for (int64_t a = 0; a < k; ++a) {
-      diagonal.push_back(all.slice(0, a * b, (a + 1) * b).select(1, a).unsqueeze(1));
-    }
-    return torch::cat(diagonal, 1);
+    const int64_t b = state.size(0), k = config_.num_actions();
+    // K·B rows, block k = [s, x ⊙ m_k], through the MLP in one pass (few ops: LibTorch's
+    // per-op overhead dominates at these sizes).
+    const torch::Tensor x = (params.unsqueeze(0) * mask_).reshape({k * b, -1});
+    const torch::Tensor all = mlp_->forward(torch::cat({state.repeat({k, 1}), x}, 1));
+    // Q[:, a] = all[aB + i, a]: the diagonal of the [K, B, K] view.
+    return all.view({k, b, k}).diagonal(0, 0, 2);
   }
 
  private:
   Mlp mlp_;
-  std::vector<int64_t> offsets_;
+  torch::Tensor mask_;
 };
 
 class SplitQNetwork final : public QNetwork {

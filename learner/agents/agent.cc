@@ -1,6 +1,5 @@
 #include "learner/agents/agent.h"
 
-#include <torch/nn/utils/clip_grad.h>
 #include <torch/serialize.h>
 
 #include "absl/strings/str_cat.h"
@@ -51,6 +50,46 @@ Agent::Agent(const AgentConfig& config, torch::Device device, uint64_t seed)
   target_->to(device_);
   SyncTargets();
   target_->eval();
+  nets::PolicyNetworksImpl& on = *online_;
+  nets::PolicyNetworksImpl& tg = *target_;
+  if (nets::IsPdqnFamily(config.networks.algorithm)) {
+    q_net_.Bind(&on.q(), &tg.q(), config.lr_q, config.tau_q, config);
+    actor_net_.Bind(on.param_actor().get(), tg.param_actor().get(), config.lr_actor,
+                    config.tau_actor, config);
+  } else {
+    q_net_.Bind(on.critic().get(), tg.critic().get(), config.lr_q, config.tau_q, config);
+    actor_net_.Bind(on.ddpg_actor().get(), tg.ddpg_actor().get(), config.lr_actor,
+                    config.tau_actor, config);
+  }
+}
+
+void Agent::Trained::Bind(torch::nn::Module* online_module, torch::nn::Module* target_module,
+                          double lr, double tau_value, const AgentConfig& config) {
+  online = online_module;
+  target = target_module;
+  online_flat.Bind(*online);
+  target_flat.Bind(*target);
+  adam = nets::FlatAdam(&online_flat, {lr, config.adam_beta1, config.adam_beta2, config.adam_eps});
+  tau = tau_value;
+}
+
+double Agent::Trained::ClipAndStep(double clip, UpdateTrace* trace, const std::string& prefix) {
+  double norm = 0.0;
+  if (clip > 0.0) {
+    norm = online_flat.ClipGradNorm(clip);
+    if (trace) {
+      trace->values[prefix + ".grad_norm"] = torch::tensor(static_cast<float>(norm));
+      trace->values[prefix + ".clip_coef"] = torch::tensor(std::min(1.0, clip / (norm + 1e-6)));
+    }
+  }
+  if (trace) {
+    int i = 0;
+    for (const torch::Tensor& p : online_flat.trainable()) {
+      TraceTensor(trace, absl::StrCat(prefix, ".grads.", i++), p.grad());
+    }
+  }
+  adam.Step();
+  return norm;
 }
 
 void Agent::SyncTargets() { nets::HardUpdate(*target_, *online_); }
@@ -63,12 +102,11 @@ absl::Status Agent::Save(const std::string& path) {
     target_->save(target);
     archive.write("online", online);
     archive.write("target", target);
-    auto opts = optimizers();
-    for (size_t i = 0; i < opts.size(); ++i) {
-      torch::serialize::OutputArchive o;
-      opts[i]->save(o);
-      archive.write(absl::StrCat("optimizer", i), o);
-    }
+    torch::serialize::OutputArchive adam_q, adam_actor;
+    q_net_.adam.Save(adam_q);
+    actor_net_.adam.Save(adam_actor);
+    archive.write("adam_q", adam_q);
+    archive.write("adam_actor", adam_actor);
     archive.write("updates", torch::tensor(updates_));
     archive.save_to(path);
   } catch (const c10::Error& e) {
@@ -86,12 +124,16 @@ absl::Status Agent::Load(const std::string& path) {
     archive.read("target", target);
     online_->load(online);
     target_->load(target);
-    auto opts = optimizers();
-    for (size_t i = 0; i < opts.size(); ++i) {
-      torch::serialize::InputArchive o;
-      archive.read(absl::StrCat("optimizer", i), o);
-      opts[i]->load(o);
+    // Loading replaced the parameters' storage: gather them into flat buffers again.
+    for (Trained* t : {&q_net_, &actor_net_}) {
+      t->online_flat.Bind(*t->online);
+      t->target_flat.Bind(*t->target);
     }
+    torch::serialize::InputArchive adam_q, adam_actor;
+    archive.read("adam_q", adam_q);
+    archive.read("adam_actor", adam_actor);
+    q_net_.adam.Load(adam_q);
+    actor_net_.adam.Load(adam_actor);
     torch::Tensor updates;
     archive.read("updates", updates);
     updates_ = updates.item<int64_t>();
@@ -118,35 +160,8 @@ torch::Tensor InvertGradients(const torch::Tensor& delta, const torch::Tensor& v
   return torch::where(delta > 0, delta * up, delta * down);
 }
 
-namespace agent_internal {
-
-torch::optim::AdamOptions AdamFor(const AgentConfig& c, double lr) {
-  return torch::optim::AdamOptions(lr).betas({c.adam_beta1, c.adam_beta2}).eps(c.adam_eps);
-}
-
-void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
+void TraceTensor(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
   if (trace) trace->values[key] = t.detach().to(torch::kCPU).clone();
 }
-
-double ClipAndTrace(const std::vector<torch::Tensor>& params, double max_norm, UpdateTrace* trace,
-                    const std::string& prefix) {
-  double norm = 0.0;
-  if (max_norm > 0.0) {
-    norm = torch::nn::utils::clip_grad_norm_(params, max_norm);
-    if (trace) {
-      trace->values[prefix + ".grad_norm"] = torch::tensor(static_cast<float>(norm));
-      trace->values[prefix + ".clip_coef"] = torch::tensor(std::min(1.0, max_norm / (norm + 1e-6)));
-    }
-  }
-  if (trace) {
-    int i = 0;  // counts only parameters with a gradient (the frozen passthrough has none)
-    for (const torch::Tensor& p : params) {
-      if (p.grad().defined()) Trace(trace, absl::StrCat(prefix, ".grads.", i++), p.grad());
-    }
-  }
-  return norm;
-}
-
-}  // namespace agent_internal
 
 }  // namespace mpdqn::learner

@@ -11,10 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <torch/optim/adam.h>
-#include <torch/optim/optimizer.h>
-
 #include "absl/status/statusor.h"
+#include "common/nets/flat_parameters.h"
 #include "common/nets/policy.h"
 #include "learner/replay/replay_memory.h"
 
@@ -78,14 +76,31 @@ class Agent {
   absl::Status Load(const std::string& path);
 
  protected:
+  // One trained network: online and target parameters in flat buffers, its optimiser and τ.
+  struct Trained {
+    torch::nn::Module* online = nullptr;
+    torch::nn::Module* target = nullptr;
+    nets::FlatParameters online_flat, target_flat;
+    nets::FlatAdam adam;
+    double tau = 0.0;
+    void Bind(torch::nn::Module* online_module, torch::nn::Module* target_module, double lr,
+              double tau, const AgentConfig& config);
+    void ZeroGrad() { online_flat.ZeroGrad(); }
+    // Clips (unless clip <= 0), traces norm / coefficient / gradients under `prefix`, steps
+    // Adam. Returns the gradient norm before clipping.
+    double ClipAndStep(double clip, UpdateTrace* trace, const std::string& prefix);
+    void SoftUpdate() { nets::SoftUpdate(target_flat, online_flat, tau); }
+  };
+
   Agent(const AgentConfig& config, torch::Device device, uint64_t seed);
-  virtual std::vector<torch::optim::Optimizer*> optimizers() = 0;
 
   AgentConfig config_;
   torch::Device device_;
   nets::PolicyNetworks online_{nullptr}, target_{nullptr};
   std::mt19937_64 rng_;
   int64_t updates_ = 0;
+  // P-DQN family: Q-network and parameter actor. PA-DDPG: critic and actor.
+  Trained q_net_, actor_net_;
 };
 
 std::unique_ptr<Agent> MakeAgent(const AgentConfig& config, torch::Device device, uint64_t seed);
@@ -95,16 +110,7 @@ std::unique_ptr<Agent> MakeAgent(const AgentConfig& config, torch::Device device
 torch::Tensor InvertGradients(const torch::Tensor& delta, const torch::Tensor& values,
                               const torch::Tensor& low, const torch::Tensor& high);
 
-// Building blocks the agents share.
-namespace agent_internal {
-torch::optim::AdamOptions AdamFor(const AgentConfig& config, double lr);
 // trace->values[key] = a CPU copy of t (no-op without a trace).
-void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t);
-// Clips the global gradient norm of `params` to max_norm as the reference does (gradients are
-// always scaled by min(1, max_norm / (norm + 1e-6))), unless max_norm <= 0; traces the norm,
-// the coefficient and the gradients Adam will use under `prefix`. Returns the norm.
-double ClipAndTrace(const std::vector<torch::Tensor>& params, double max_norm, UpdateTrace* trace,
-                    const std::string& prefix);
-}  // namespace agent_internal
+void TraceTensor(UpdateTrace* trace, const std::string& key, const torch::Tensor& t);
 
 }  // namespace mpdqn::learner

@@ -6,14 +6,14 @@
 #include "absl/strings/str_cat.h"
 
 namespace mpdqn::learner {
-using agent_internal::AdamFor;
-using agent_internal::ClipAndTrace;
-using agent_internal::Trace;
+namespace {
+void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
+  TraceTensor(trace, key, t);
+}
+}  // namespace
 
 PaddpgAgent::PaddpgAgent(const AgentConfig& config, torch::Device device, uint64_t seed)
-    : Agent(config, device, seed),
-      opt_critic_(online_->critic()->parameters(), AdamFor(config, config.lr_q)),
-      opt_actor_(online_->ddpg_actor()->parameters(), AdamFor(config, config.lr_actor)) {
+    : Agent(config, device, seed) {
   const int64_t n = config.networks.num_actions() + config.networks.param_size();
   low_ = torch::full({n}, -1.0f).to(device_);
   high_ = torch::full({n}, 1.0f).to(device_);
@@ -46,24 +46,20 @@ UpdateStats PaddpgAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   }
   const torch::Tensor q_values = critic->forward(b.states, b.scores, b.params);
   const torch::Tensor loss = torch::nn::functional::mse_loss(q_values, target);
-  opt_critic_.zero_grad();
+  q_net_.ZeroGrad();
   loss.backward();
-  stats.q_grad_norm = ClipAndTrace(critic->parameters(), config_.clip_grad, trace, "critic_step");
-  opt_critic_.step();
+  stats.q_grad_norm = q_net_.ClipAndStep(config_.clip_grad, trace, "critic_step");
   stats.q_loss = loss.item<double>();
   Trace(trace, "critic_step.q_values", q_values);
   Trace(trace, "critic_step.loss", loss);
 
-  // Actor step: δ = ∂ mean(Q(s, α̂, x̂)) / ∂(α̂, x̂), inverted, applied through the actor.
-  torch::Tensor c;
-  {
-    torch::NoGradGuard no_grad;
-    auto [alpha_hat, x_hat] = actor->forward(b.states);
-    Trace(trace, "actor_step.actions", alpha_hat);
-    Trace(trace, "actor_step.action_parameters", x_hat);
-    c = torch::cat({alpha_hat, x_hat}, 1);
-  }
-  c.set_requires_grad(true);
+  // Actor step: δ = ∂ mean(Q(s, α̂, x̂)) / ∂(α̂, x̂), inverted, applied through the actor (one
+  // actor forward; the reference runs it twice for the same values).
+  auto [alpha, x] = actor->forward(b.states);
+  Trace(trace, "actor_step.actions", alpha);
+  Trace(trace, "actor_step.action_parameters", x);
+  const torch::Tensor ax = torch::cat({alpha, x}, 1);
+  const torch::Tensor c = ax.detach().requires_grad_(true);
   const torch::Tensor q_hat =
       critic->forward(b.states, c.slice(1, 0, k), c.slice(1, k, c.size(1)));
   const torch::Tensor objective = torch::mean(q_hat);
@@ -71,21 +67,17 @@ UpdateStats PaddpgAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   Trace(trace, "actor_step.q", q_hat);
   Trace(trace, "actor_step.J", objective);
   Trace(trace, "actor_step.delta_a", delta);
-  auto [alpha, x] = actor->forward(b.states);
-  const torch::Tensor ax = torch::cat({alpha, x}, 1);
   if (config_.inverting_gradients) delta = InvertGradients(delta, ax.detach(), low_, high_);
   Trace(trace, "actor_step.delta_a_inverted", delta);
   const torch::Tensor out = -torch::mul(delta, ax);
-  opt_actor_.zero_grad();
+  actor_net_.ZeroGrad();
   out.backward(torch::ones_like(out));
-  stats.actor_grad_norm =
-      ClipAndTrace(actor->parameters(), config_.clip_grad, trace, "actor_step");
-  opt_actor_.step();
+  stats.actor_grad_norm = actor_net_.ClipAndStep(config_.clip_grad, trace, "actor_step");
   stats.actor_objective = objective.item<double>();
   Trace(trace, "actor_step.surrogate_loss", out.sum());
 
-  nets::SoftUpdate(*target_->ddpg_actor(), *actor, config_.tau_actor);
-  nets::SoftUpdate(*target_->critic(), *critic, config_.tau_q);
+  actor_net_.SoftUpdate();
+  q_net_.SoftUpdate();
   ++updates_;
   return stats;
 }

@@ -2,8 +2,6 @@
 // actor ascending the critic through inverted gradients, soft updates actor then critic.
 #pragma once
 
-#include <torch/optim/adam.h>
-
 #include "learner/agents/agent.h"
 
 namespace mpdqn::learner {
@@ -14,12 +12,6 @@ class PaddpgAgent final : public Agent {
   UpdateStats Update(const Batch& batch, UpdateTrace* trace = nullptr) override;
 
  private:
-  std::vector<torch::optim::Optimizer*> optimizers() override {
-    return {&opt_critic_, &opt_actor_};
-  }
-
-  torch::optim::Adam opt_critic_;
-  torch::optim::Adam opt_actor_;
   torch::Tensor low_, high_;  // [K + P]: α and x bounds, all (−1, 1)
 };
 

@@ -8,14 +8,14 @@
 #include "absl/strings/str_cat.h"
 
 namespace mpdqn::learner {
-using agent_internal::AdamFor;
-using agent_internal::ClipAndTrace;
-using agent_internal::Trace;
+namespace {
+void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
+  TraceTensor(trace, key, t);
+}
+}  // namespace
 
 PdqnAgent::PdqnAgent(const AgentConfig& config, torch::Device device, uint64_t seed)
-    : Agent(config, device, seed),
-      opt_q_(online_->q().parameters(), AdamFor(config, config.lr_q)),
-      opt_actor_(online_->param_actor()->parameters(), AdamFor(config, config.lr_actor)) {
+    : Agent(config, device, seed) {
   const int64_t p = config.networks.param_size();
   param_low_ = torch::full({p}, -1.0f).to(device_);
   param_high_ = torch::full({p}, 1.0f).to(device_);
@@ -85,24 +85,19 @@ UpdateStats PdqnAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   const torch::Tensor q_values = q.forward(b.states, b.params);
   const torch::Tensor q_taken = q_values.gather(1, b.actions.view({-1, 1})).squeeze(1);
   const torch::Tensor q_loss = torch::nn::functional::mse_loss(q_taken, target);
-  opt_q_.zero_grad();
+  q_net_.ZeroGrad();
   q_loss.backward();
-  const auto q_params = q.parameters();
-  stats.q_grad_norm = ClipAndTrace(q_params, config_.clip_grad, trace, "q_step");
-  opt_q_.step();
+  stats.q_grad_norm = q_net_.ClipAndStep(config_.clip_grad, trace, "q_step");
   stats.q_loss = q_loss.item<double>();
   Trace(trace, "q_step.q_values", q_values);
   Trace(trace, "q_step.q_taken", q_taken);
   Trace(trace, "q_step.loss", q_loss);
 
   // (b) Parameter-actor step: ascend J = mean over the batch of Σ_k (weighted) Q_k, through
-  // the Q-network as it is after step (a), with inverted gradients.
-  torch::Tensor x_hat;
-  {
-    torch::NoGradGuard no_grad;
-    x_hat = actor->forward(b.states);
-  }
-  x_hat.set_requires_grad(true);
+  // the Q-network as it is after step (a), with inverted gradients. The reference runs the
+  // actor twice (without, then with gradient); one forward gives the same values.
+  const torch::Tensor x = actor->forward(b.states);
+  const torch::Tensor x_hat = x.detach().requires_grad_(true);
   const torch::Tensor q_hat = q.forward(b.states, x_hat);
   torch::Tensor q_weighted = q_hat;
   const torch::Tensor weights = LossWeights(b.actions, trace);
@@ -121,7 +116,6 @@ UpdateStats PdqnAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   Trace(trace, "actor_step.J", objective);
   Trace(trace, "actor_step.delta_a", delta);
 
-  const torch::Tensor x = actor->forward(b.states);
   if (config_.inverting_gradients) {
     delta = InvertGradients(delta, x.detach(), param_low_, param_high_);
   }
@@ -132,17 +126,15 @@ UpdateStats PdqnAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   }
   Trace(trace, "actor_step.delta_a_final", delta);
   const torch::Tensor out = -torch::mul(delta, x);
-  opt_actor_.zero_grad();
+  actor_net_.ZeroGrad();
   out.backward(torch::ones_like(out));
-  const auto actor_params = actor->parameters();
-  stats.actor_grad_norm = ClipAndTrace(actor_params, config_.clip_grad, trace, "actor_step");
-  opt_actor_.step();
+  stats.actor_grad_norm = actor_net_.ClipAndStep(config_.clip_grad, trace, "actor_step");
   stats.actor_objective = objective.item<double>();
   Trace(trace, "actor_step.surrogate_loss", out.sum());
 
   // (c) Soft target updates.
-  nets::SoftUpdate(target_->q(), q, config_.tau_q);
-  nets::SoftUpdate(*target_->param_actor(), *actor, config_.tau_actor);
+  q_net_.SoftUpdate();
+  actor_net_.SoftUpdate();
   ++updates_;
   return stats;
 }

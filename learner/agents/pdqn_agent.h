@@ -2,8 +2,6 @@
 // split) chosen by the algorithm in its NetworkConfig (algorithms.md §5, §8).
 #pragma once
 
-#include <torch/optim/adam.h>
-
 #include "learner/agents/agent.h"
 
 namespace mpdqn::learner {
@@ -14,12 +12,9 @@ class PdqnAgent final : public Agent {
   UpdateStats Update(const Batch& batch, UpdateTrace* trace = nullptr) override;
 
  private:
-  std::vector<torch::optim::Optimizer*> optimizers() override { return {&opt_q_, &opt_actor_}; }
   // K weights of the parameter-actor objective (undefined tensor = no weighting).
   torch::Tensor LossWeights(const torch::Tensor& actions, UpdateTrace* trace);
 
-  torch::optim::Adam opt_q_;
-  torch::optim::Adam opt_actor_;
   torch::Tensor param_low_, param_high_;  // [P] scaled bounds (−1, 1)
   torch::Tensor block_of_param_;          // [P] int64: the action owning each parameter
 };

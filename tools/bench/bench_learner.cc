@@ -9,6 +9,7 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "common/nets/runtime.h"
 #include "learner/training/learner_core.h"
 
 namespace mpdqn {
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]).rfind("--threads=", 0) == 0) threads = std::stoi(argv[i] + 10);
   }
-  torch::set_num_threads(threads);
+  mpdqn::nets::ConfigureTorchRuntime(threads);
   benchmark::Initialize(&argc, argv);
   using mpdqn::nets::Algorithm;
   const std::vector<mpdqn::Shape> shapes = {

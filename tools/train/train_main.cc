@@ -8,7 +8,6 @@
 #include <numeric>
 
 #include <torch/cuda.h>
-#include <torch/utils.h>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -22,6 +21,7 @@
 #include "common/config_file.h"
 #include "common/logging.h"
 #include "common/nets/network_options.h"
+#include "common/nets/runtime.h"
 #include "common/status.h"
 #include "learner/agents/agent_options.h"
 #include "learner/training/learner_core.h"
@@ -120,7 +120,7 @@ absl::Status Run() {
   ASSIGN_OR_RETURN(t.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
   ASSIGN_OR_RETURN(t.eval_envs, r.Int("eval_envs", 100, 1, 4096));
 
-  torch::set_num_threads(absl::GetFlag(FLAGS_threads));
+  nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
   torch::manual_seed(t.seed);
   ASSIGN_OR_RETURN(torch::Device device, PickDevice(absl::GetFlag(FLAGS_device)));
 
