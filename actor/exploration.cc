@@ -44,8 +44,6 @@ absl::StatusOr<ExplorationConfig> ExplorationConfigFrom(OptionReader& r) {
   ASSIGN_OR_RETURN(c.ou_theta, r.Double("ou_theta", c.ou_theta, 0, 10));
   ASSIGN_OR_RETURN(c.ou_sigma, r.Double("ou_sigma", c.ou_sigma, 0, 10));
   ASSIGN_OR_RETURN(c.ou_mu, r.Double("ou_mu", c.ou_mu, -10, 10));
-  ASSIGN_OR_RETURN(c.random_action_keeps_actor_params,
-                   r.Bool("compat_random_action_keeps_actor_params", false));
   ASSIGN_OR_RETURN(c.ou_never_reset, r.Bool("compat_ou_never_reset", false));
   RETURN_IF_ERROR(c.Validate());
   return c;
@@ -65,8 +63,6 @@ void Explorer::Explore(int env, double epsilon, int* action, float* params, floa
   const int k = static_cast<int>(offsets_.size()) - 1;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
-  const bool uniform_params = config_.param_noise != ParamNoise::kOrnsteinUhlenbeck ||
-                              !config_.random_action_keeps_actor_params;
   if (epsilon > 0.0 && unit(rng_) < epsilon) {
     if (paddpg_) {
       int best = 0;
@@ -78,7 +74,7 @@ void Explorer::Explore(int env, double epsilon, int* action, float* params, floa
     } else {
       *action = std::uniform_int_distribution<int>(0, k - 1)(rng_);
     }
-    if (config_.param_noise != ParamNoise::kNone && uniform_params) {
+    if (config_.param_noise == ParamNoise::kUniform) {
       for (int j = 0; j < offsets_.back(); ++j) params[j] = uniform(rng_);
     }
   }

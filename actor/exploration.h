@@ -35,21 +35,29 @@ class OrnsteinUhlenbeck {
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
 
-enum class ParamNoise { kOrnsteinUhlenbeck, kUniform, kNone };
+// How parameters are explored (the paper: OU for Platform and Goal, uniform for HFO).
+enum class ParamNoise {
+  // The actor's parameters plus Ornstein–Uhlenbeck noise on the chosen action's block, for
+  // greedy and random discrete actions alike (a random action keeps the actor's parameters).
+  kOrnsteinUhlenbeck,
+  // A random discrete action gets parameters uniform in [−1, 1]; greedy ones the actor's.
+  kUniform,
+  // Always the actor's parameters.
+  kNone,
+};
 
 struct ExplorationConfig {
   EpsilonSchedule epsilon;
   ParamNoise param_noise = ParamNoise::kOrnsteinUhlenbeck;
   double ou_theta = 0.15, ou_sigma = 1e-4, ou_mu = 0.0;
-  // Reference quirks, off by default: with OU noise on, a random discrete action keeps the
-  // actor's parameters (instead of uniform ones); the OU process is never reset.
-  bool random_action_keeps_actor_params = false;
+  // Reference quirk, off by default: the OU process is never reset (one process over all of
+  // training instead of one per episode).
   bool ou_never_reset = false;
   absl::Status Validate() const;
 };
 
-// Reads the exploration keys (epsilon_initial, epsilon_final, epsilon_episodes, param_noise,
-// ou_theta, ou_sigma, ou_mu, compat_random_action_keeps_actor_params, compat_ou_never_reset).
+// Reads the exploration keys (epsilon_initial, epsilon_final, epsilon_episodes, param_noise
+// = ou | uniform | none, ou_theta, ou_sigma, ou_mu, compat_ou_never_reset).
 absl::StatusOr<ExplorationConfig> ExplorationConfigFrom(OptionReader& options);
 
 // Per-environment exploration state for N environments.

@@ -2,3 +2,4 @@
 add_subdirectory(replay)
 add_subdirectory(agents)
 add_subdirectory(training)
+add_subdirectory(single_process)

@@ -2,3 +2,12 @@
 add_executable(agent_parity_test agent_parity_test.cc)
 target_link_libraries(agent_parity_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
 gtest_discover_tests(agent_parity_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+
+add_executable(learner_test nets_test.cc replay_test.cc)
+target_link_libraries(learner_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
+gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 120)
+
+add_executable(training_test training_test.cc)
+target_link_libraries(training_test PRIVATE mpdqn::single_process GTest::gtest_main)
+target_compile_definitions(training_test PRIVATE MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(training_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)

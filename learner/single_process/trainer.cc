@@ -1,0 +1,143 @@
+#include "learner/single_process/trainer.h"
+
+#include <deque>
+#include <numeric>
+
+#include "absl/strings/match.h"
+#include "absl/time/clock.h"
+#include "actor/policy_actor.h"
+#include "common/nets/network_options.h"
+#include "common/status.h"
+#include "learner/agents/agent_options.h"
+
+namespace mpdqn::learner {
+namespace {
+
+v1::OpenSessionRequest OpenRequest(const TrainerConfig& c, int num_envs, uint64_t seed) {
+  v1::OpenSessionRequest open;
+  open.set_domain(c.domain);
+  open.set_num_envs(num_envs);
+  open.set_seed(seed);
+  for (const auto& [k, v] : c.domain_options) (*open.mutable_options())[k] = v;
+  return open;
+}
+
+}  // namespace
+
+absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options) {
+  OptionReader r(options);
+  TrainerConfig t;
+  ASSIGN_OR_RETURN(t.domain, r.String("domain", t.domain));
+  for (const auto& [key, value] : options) {
+    if (absl::StartsWith(key, "domain.")) {
+      t.domain_options[key.substr(7)] = value;
+      r.String(key, "").IgnoreError();  // mark as used
+    }
+  }
+  ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
+  t.episodes = episodes;
+  ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
+  t.seed = static_cast<uint64_t>(seed);
+  ASSIGN_OR_RETURN(t.num_envs, r.Int("num_envs", 1, 1, 4096));
+  ASSIGN_OR_RETURN(t.eval_episodes, r.Int("eval_episodes", 1000, 0, 1 << 30));
+  ASSIGN_OR_RETURN(t.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
+  ASSIGN_OR_RETURN(t.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
+  ASSIGN_OR_RETURN(t.eval_envs, r.Int("eval_envs", 100, 1, 4096));
+
+  // The domain's spec sizes the networks.
+  ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(t, 1, t.seed)));
+  std::vector<int64_t> param_sizes;
+  for (const auto& a : probe->spec().actions()) param_sizes.push_back(a.parameters_size());
+  ASSIGN_OR_RETURN(nets::NetworkConfig networks,
+                   nets::NetworkConfigFrom(r, probe->spec().observation_size(), param_sizes));
+  t.core.seed = t.seed;
+  ASSIGN_OR_RETURN(t.core.agent, AgentConfigFrom(r, networks));
+  ASSIGN_OR_RETURN(t.core.replay, ReplayConfigFrom(r, t.core.agent));
+  RETURN_IF_ERROR(RateLimitFrom(r, &t.core));
+  ASSIGN_OR_RETURN(t.exploration, actor::ExplorationConfigFrom(r));
+  RETURN_IF_ERROR(r.CheckAllUsed());
+  RETURN_IF_ERROR(t.core.Validate());
+  return t;
+}
+
+absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainerConfig& config,
+                                                         torch::Device device) {
+  RETURN_IF_ERROR(config.core.Validate());
+  RETURN_IF_ERROR(config.exploration.Validate());
+  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(
+                                 OpenRequest(config, config.num_envs, config.seed)));
+  return std::unique_ptr<Trainer>(new Trainer(config, device, std::move(env)));
+}
+
+Trainer::Trainer(const TrainerConfig& config, torch::Device device,
+                 std::unique_ptr<actor::LocalEnvironment> env)
+    : config_(config),
+      env_(std::move(env)),
+      core_(std::make_unique<LearnerCore>(config.core, device)) {}
+
+absl::StatusOr<actor::EvaluationResult> Trainer::Evaluate(int episodes) {
+  // Evaluation environments never share the training environments' seeds.
+  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(OpenRequest(
+                                 config_, std::min(episodes, config_.eval_envs),
+                                 config_.seed + 1000003)));
+  return actor::EvaluateGreedy(core_->agent().online(), env.get(), episodes);
+}
+
+absl::Status Trainer::Train(
+    double progress_every_s, const std::function<void(const TrainProgress&)>& on_progress,
+    const std::function<void(const TrainProgress&, const actor::EvaluationResult&)>& on_eval) {
+  // In one process the actor acts with the learner's online networks themselves.
+  actor::PolicyActor acting(core_->agent().online(), env_->opened(), config_.exploration,
+                            config_.seed + 17);
+  TrainProgress p;
+  std::deque<double> recent_return, recent_goal;
+  v1::StepRequest request;
+  v1::StepResponse response;
+  std::vector<Episode> finished;
+  std::vector<std::pair<int, actor::EpisodeSummary>> summaries;
+  const absl::Time start = absl::Now();
+  absl::Time last_report = start;
+  auto report = [&] {
+    p.updates = core_->updates();
+    p.q_loss = core_->last_update().q_loss;
+    p.elapsed_s = absl::ToDoubleSeconds(absl::Now() - start);
+    p.recent_return = recent_return.empty() ? 0.0
+        : std::accumulate(recent_return.begin(), recent_return.end(), 0.0) / recent_return.size();
+    p.recent_p_goal = recent_goal.empty() ? 0.0
+        : std::accumulate(recent_goal.begin(), recent_goal.end(), 0.0) / recent_goal.size();
+    if (on_progress) on_progress(p);
+  };
+  while (p.episodes < config_.episodes) {
+    p.epsilon = config_.exploration.epsilon.Value(p.episodes);
+    acting.Act(p.epsilon, &request);
+    RETURN_IF_ERROR(env_->Step(request, &response));
+    p.steps += acting.num_envs();
+    finished.clear();
+    summaries.clear();
+    acting.Observe(response, &finished, &summaries);
+    for (size_t i = 0; i < finished.size() && p.episodes < config_.episodes; ++i) {
+      RETURN_IF_ERROR(core_->InsertEpisode(finished[i]));
+      ++p.episodes;
+      recent_return.push_back(summaries[i].second.episode_return);
+      recent_goal.push_back(summaries[i].second.goal ? 1.0 : 0.0);
+      if (recent_return.size() > 100) {
+        recent_return.pop_front();
+        recent_goal.pop_front();
+      }
+      core_->RunOwedUpdates();
+      if (config_.eval_every > 0 && p.episodes % config_.eval_every == 0 &&
+          p.episodes < config_.episodes) {
+        ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
+        if (on_eval) on_eval(p, e);
+      }
+    }
+    if (absl::Now() - last_report >= absl::Seconds(progress_every_s)) {
+      last_report = absl::Now();
+      report();
+    }
+  }
+  report();
+  return absl::OkStatus();
+}
+
+}  // namespace mpdqn::learner

@@ -1,0 +1,133 @@
+// Acting: the ε schedule, the Ornstein–Uhlenbeck process, ε-greedy exploration with parameter
+// noise, and PolicyActor's episode assembly against real in-process environments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "actor/environment.h"
+#include "actor/exploration.h"
+#include "actor/policy_actor.h"
+
+namespace mpdqn::actor {
+namespace {
+
+TEST(EpsilonSchedule, LinearThenFinal) {
+  EpsilonSchedule e{1.0, 0.01, 1000};
+  EXPECT_DOUBLE_EQ(e.Value(0), 1.0);
+  EXPECT_DOUBLE_EQ(e.Value(500), 1.0 - 0.99 * 0.5);
+  EXPECT_DOUBLE_EQ(e.Value(1000), 0.01);
+  EXPECT_DOUBLE_EQ(e.Value(123456), 0.01);
+}
+
+TEST(OrnsteinUhlenbeck, MeanRevertsAndHasTheStationaryVariance) {
+  std::mt19937_64 rng(1);
+  // σ = 0: the process starts at μ and stays there.
+  OrnsteinUhlenbeck drift(1, 0.15, 0.0, 1.0);
+  for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(drift.Sample(rng)[0], 1.0);
+  // Stationary variance σ²/(1 − (1 − θ)²) = 1/(1 − 0.7225) ≈ 3.6036 for θ = 0.15, σ = 1;
+  // 400 000 correlated samples: tolerance 5%.
+  OrnsteinUhlenbeck ou(1, 0.15, 1.0, 0.0);
+  for (int i = 0; i < 1000; ++i) ou.Sample(rng);
+  double s = 0, s2 = 0;
+  const int n = 400000;
+  for (int i = 0; i < n; ++i) {
+    const double x = ou.Sample(rng)[0];
+    s += x;
+    s2 += x * x;
+  }
+  const double mean = s / n, var = s2 / n - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 0.1);
+  EXPECT_NEAR(var, 1.0 / (1.0 - 0.85 * 0.85), 0.05 * 3.6036);
+}
+
+TEST(Explorer, EpsilonGreedyWithParameterNoise) {
+  const std::vector<int> offsets = {0, 2, 3, 4};  // Goal's blocks
+  ExplorationConfig c;
+  c.param_noise = ParamNoise::kOrnsteinUhlenbeck;
+  c.ou_sigma = 0.1;
+  Explorer ou(c, 1, offsets, false, 7);
+  std::vector<int> counts(3, 0);
+  for (int i = 0; i < 30000; ++i) {
+    int a = 1;
+    float x[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+    ou.Explore(0, 1.0, &a, x, nullptr);
+    ++counts[a];
+    // OU noise only on the chosen action's block; a random action keeps the actor's values.
+    for (int j = 0; j < 4; ++j) {
+      if (j >= offsets[a] && j < offsets[a + 1]) {
+        EXPECT_NE(x[j], 0.5f);
+      } else {
+        EXPECT_EQ(x[j], 0.5f);
+      }
+    }
+  }
+  for (int n : counts) EXPECT_NEAR(n, 10000, 400);  // uniform over 3 actions, ≈ 5σ
+  // ε = 0: the greedy action is kept.
+  int a = 2;
+  float x[4] = {0, 0, 0, 0};
+  ou.Explore(0, 0.0, &a, x, nullptr);
+  EXPECT_EQ(a, 2);
+
+  c.param_noise = ParamNoise::kUniform;
+  Explorer uniform(c, 1, offsets, false, 8);
+  bool changed_other_block = false;
+  for (int i = 0; i < 100; ++i) {
+    int b = 0;
+    float y[4] = {5, 5, 5, 5};
+    uniform.Explore(0, 1.0, &b, y, nullptr);
+    for (float v : y) {
+      EXPECT_GE(v, -1.0f);
+      EXPECT_LE(v, 1.0f);
+    }
+    changed_other_block |= y[3] != 5.0f;
+  }
+  EXPECT_TRUE(changed_other_block);  // every parameter is redrawn on a random action
+}
+
+TEST(Explorer, PaddpgExploresActionScores) {
+  ExplorationConfig c;
+  c.param_noise = ParamNoise::kNone;
+  Explorer e(c, 1, {0, 1, 2, 3}, /*paddpg=*/true, 9);
+  int a = 0;
+  float x[3] = {0, 0, 0}, scores[3] = {9, 0, 0};
+  e.Explore(0, 1.0, &a, x, scores);
+  for (float s : scores) {
+    EXPECT_GE(s, 0.0f);
+    EXPECT_LT(s, 1.0f);
+  }
+  EXPECT_EQ(a, std::max_element(scores, scores + 3) - scores);
+}
+
+TEST(PolicyActor, AssemblesWholeEpisodesFromVectorSteps) {
+  v1::OpenSessionRequest open;
+  open.set_domain("platform");
+  open.set_num_envs(4);
+  open.set_seed(3);
+  auto env = LocalEnvironment::Open(open).value();
+  nets::NetworkConfig c{nets::Algorithm::kMpdqn, 9, {1, 1, 1}, {16}, {16}};
+  PolicyActor actor(nets::PolicyNetworks(c), env->opened(), ExplorationConfig(), 5);
+  v1::StepRequest request;
+  v1::StepResponse response;
+  std::vector<Episode> finished;
+  std::vector<std::pair<int, EpisodeSummary>> summaries;
+  for (int step = 0; step < 300; ++step) {
+    actor.Act(1.0, &request);
+    ASSERT_EQ(request.actions_size(), 4);
+    ASSERT_TRUE(env->Step(request, &response).ok());
+    actor.Observe(response, &finished, &summaries);
+  }
+  ASSERT_GE(finished.size(), 8u);
+  ASSERT_EQ(finished.size(), summaries.size());
+  for (size_t i = 0; i < finished.size(); ++i) {
+    const Episode& e = finished[i];
+    EXPECT_TRUE(e.Validate().ok()) << e.Validate();
+    EXPECT_EQ(e.length(), summaries[i].second.length);
+    EXPECT_NEAR(e.undiscounted_return(), summaries[i].second.episode_return, 1e-12);
+    // Every Platform episode starts from the deterministic initial state.
+    EXPECT_FLOAT_EQ(e.observations[0], static_cast<float>(-0.96208530805687209));
+    EXPECT_EQ(e.terminal, summaries[i].second.end_reason != v1::END_REASON_TIME_LIMIT);
+  }
+}
+
+}  // namespace
+}  // namespace mpdqn::actor

@@ -1,0 +1,156 @@
+// Replay memory: Monte-Carlo returns (against hand-computed values and against the
+// reference's n-step returns recorded in the golden agent files), terminal handling and the
+// compatibility options, ring-buffer overwrite, input validation, uniform sampling.
+#include "learner/replay/replay_memory.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "absl/strings/match.h"
+#include "tests/testing/golden.h"
+
+namespace mpdqn::learner {
+namespace {
+
+Episode MakeEpisode(std::vector<double> rewards, bool terminal, int s = 2, int p = 1) {
+  Episode e;
+  e.observation_size = s;
+  e.parameter_size = p;
+  const int t = static_cast<int>(rewards.size());
+  for (int i = 0; i < (t + 1) * s; ++i) e.observations.push_back(static_cast<float>(i));
+  for (int i = 0; i < t; ++i) e.actions.push_back(i % 2);
+  for (int i = 0; i < t * p; ++i) e.params.push_back(0.1f * i);
+  e.rewards = std::move(rewards);
+  e.terminal = terminal;
+  return e;
+}
+
+ReplayConfig Config(int64_t capacity, double gamma = 0.5) {
+  ReplayConfig c;
+  c.capacity = capacity;
+  c.observation_size = 2;
+  c.parameter_size = 1;
+  c.gamma = gamma;
+  return c;
+}
+
+TEST(ReplayMemory, MonteCarloReturnsAndTerminals) {
+  ReplayMemory m(Config(10));
+  ASSERT_TRUE(m.InsertEpisode(MakeEpisode({1, 2, 3}, true)).ok());
+  // G_2 = 3, G_1 = 2 + 0.5·3 = 3.5, G_0 = 1 + 0.5·3.5 = 2.75.
+  EXPECT_FLOAT_EQ(m.stored_return(0), 2.75f);
+  EXPECT_FLOAT_EQ(m.stored_return(1), 3.5f);
+  EXPECT_FLOAT_EQ(m.stored_return(2), 3.0f);
+  EXPECT_EQ(m.stored_terminal(1), 0.0f);
+  EXPECT_EQ(m.stored_terminal(2), 1.0f);
+  // A truncated episode bootstraps (d = 0) unless the reference's quirk is asked for.
+  ASSERT_TRUE(m.InsertEpisode(MakeEpisode({1, 1}, false)).ok());
+  EXPECT_EQ(m.stored_terminal(4), 0.0f);
+  ReplayConfig quirks = Config(10);
+  quirks.truncation_as_terminal = true;
+  quirks.first_return_zero = true;
+  quirks.reward_scale = 0.5;
+  ReplayMemory q(quirks);
+  ASSERT_TRUE(q.InsertEpisode(MakeEpisode({1, 2, 3}, false)).ok());
+  EXPECT_EQ(q.stored_terminal(2), 1.0f);
+  EXPECT_EQ(q.stored_return(0), 0.0f);            // G_0 = 0 (n-step driver quirk)
+  EXPECT_FLOAT_EQ(q.stored_return(1), 1.75f);     // scaled rewards 0.5, 1, 1.5
+  ReplayConfig nonterminal = Config(10);
+  nonterminal.store_all_nonterminal = true;
+  ReplayMemory n(nonterminal);
+  ASSERT_TRUE(n.InsertEpisode(MakeEpisode({1}, true)).ok());
+  EXPECT_EQ(n.stored_terminal(0), 0.0f);
+}
+
+TEST(ReplayMemory, RingBufferOverwritesTheOldest) {
+  ReplayMemory m(Config(5));
+  ASSERT_TRUE(m.InsertEpisode(MakeEpisode({1, 1, 1}, true)).ok());
+  ASSERT_TRUE(m.InsertEpisode(MakeEpisode({7, 7, 7, 7}, true)).ok());
+  EXPECT_EQ(m.size(), 5);
+  EXPECT_EQ(m.inserted_total(), 7);
+  Batch b;
+  m.Gather({0, 1, 2, 3, 4}, &b);
+  // Slots 0 and 1 now hold the second episode's last two transitions.
+  EXPECT_EQ(b.rewards[0].item<float>(), 7.0f);
+  EXPECT_EQ(b.rewards[1].item<float>(), 7.0f);
+  EXPECT_EQ(b.rewards[2].item<float>(), 1.0f);
+  EXPECT_EQ(b.terminals[1].item<float>(), 1.0f);
+}
+
+TEST(ReplayMemory, RejectsMalformedEpisodes) {
+  ReplayMemory m(Config(5));
+  Episode e = MakeEpisode({1, 2}, true);
+  e.observations.pop_back();
+  EXPECT_EQ(m.InsertEpisode(e).code(), absl::StatusCode::kInvalidArgument);
+  e = MakeEpisode({1, 2}, true);
+  e.rewards[1] = std::nan("");
+  EXPECT_EQ(m.InsertEpisode(e).code(), absl::StatusCode::kInvalidArgument);
+  e = MakeEpisode({1, 2}, true, 3);
+  EXPECT_EQ(m.InsertEpisode(e).code(), absl::StatusCode::kInvalidArgument);  // wrong obs size
+  EXPECT_EQ(m.InsertEpisode(MakeEpisode({}, true)).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(m.size(), 0);
+}
+
+TEST(ReplayMemory, SamplingIsUniformWithReplacement) {
+  // 10 slots, 200 000 draws: each count within 3% of 20 000 (≈ 4.5 standard deviations).
+  ReplayMemory m(Config(10));
+  ASSERT_TRUE(m.InsertEpisode(MakeEpisode({0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, true)).ok());
+  std::mt19937_64 rng(11);
+  std::vector<int> counts(10, 0);
+  Batch b;
+  for (int i = 0; i < 2000; ++i) {
+    m.Sample(100, rng, &b);
+    for (int r = 0; r < 100; ++r) ++counts[static_cast<int>(b.rewards[r].item<float>())];
+  }
+  for (int c : counts) EXPECT_NEAR(c, 20000, 600);
+}
+
+TEST(ReplayMemory, ReturnsMatchTheReferenceNStepReturns) {
+  // Every golden case with n-step returns: rebuild its episodes from the replay rows and
+  // compare our returns (G_0 = 0 quirk on) with the recorded ones; 1e-5 relative (the
+  // reference sums double rewards, the file holds their float32 values).
+  using testing::Field;
+  using testing::Nums;
+  using testing::Obj;
+  int cases = 0;
+  for (const std::string& path : testing::ListFiles(testing::GoldenDir() + "/agents", ".json")) {
+    if (absl::EndsWith(path, "index.json")) continue;
+    const testing::Struct root = testing::ReadJson(path);
+    const testing::Struct& replay = Obj(root, "replay");
+    if (!testing::Has(replay, "n_step_returns") || testing::Has(replay, "actions_layout") &&
+        absl::StrContains(testing::Str(replay, "actions_layout"), "alpha")) {
+      continue;
+    }
+    ++cases;
+    const std::vector<double> rewards = Nums(Obj(replay, "rewards"), "data");
+    const std::vector<double> want = Nums(Obj(replay, "n_step_returns"), "data");
+    const std::vector<double> episode = Nums(replay, "episode");
+    ReplayConfig c;
+    c.capacity = static_cast<int64_t>(rewards.size());
+    c.observation_size = 1;
+    c.gamma = testing::Num(Obj(root, "config"), "gamma");
+    c.first_return_zero = true;
+    ReplayMemory m(c);
+    size_t begin = 0;
+    while (begin < rewards.size()) {
+      size_t end = begin;
+      while (end < rewards.size() && episode[end] == episode[begin]) ++end;
+      Episode e;
+      e.observation_size = 1;
+      e.observations.assign(end - begin + 1, 0.0f);
+      e.actions.assign(end - begin, 0);
+      e.rewards.assign(rewards.begin() + begin, rewards.begin() + end);
+      ASSERT_TRUE(m.InsertEpisode(e).ok());
+      begin = end;
+    }
+    for (size_t i = 0; i < want.size(); ++i) {
+      EXPECT_NEAR(m.stored_return(i), want[i], 1e-5 * std::max(1.0, std::fabs(want[i])))
+          << path << " row " << i;
+    }
+  }
+  EXPECT_GE(cases, 4);
+}
+
+}  // namespace
+}  // namespace mpdqn::learner

@@ -1,0 +1,136 @@
+// Training end to end in one process (the same Trainer as mpdqn-train): a short seeded MP-DQN
+// run on Platform clearly beats a random policy; the rate limiter keeps the reference's
+// update-to-data ratio; checkpoints round-trip; unknown preset keys are rejected.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "common/config_file.h"
+#include "common/nets/runtime.h"
+#include "learner/single_process/trainer.h"
+
+namespace mpdqn::learner {
+namespace {
+
+OptionMap PlatformPreset() {
+  OptionMap o = ParseConfigText(R"(
+    domain = platform
+    algorithm = mpdqn
+    seed = 3
+    q_hidden = 128
+    actor_hidden = 128
+    actor_output_std = 0.0001
+    passthrough_init = platform
+    batch_size = 64
+    gamma = 0.9
+    lr_q = 0.001
+    lr_actor = 0.0001
+    tau_q = 0.1
+    tau_actor = 0.001
+    clip_grad = 10
+    replay_capacity = 10000
+    initial_memory_threshold = 200
+    epsilon_episodes = 300
+    eval_envs = 50
+  )", "test").value();
+  return o;
+}
+
+TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
+  nets::ConfigureTorchRuntime(1);
+  OptionMap o = PlatformPreset();
+  o["episodes"] = "1500";
+  auto config = TrainerConfigFrom(o);
+  ASSERT_TRUE(config.ok()) << config.status();
+  auto trainer = Trainer::Create(*config, torch::kCPU).value();
+  ASSERT_TRUE(trainer->Train(1e9, nullptr).ok());
+  // Greedy, no exploration, 200 episodes on evaluation seeds. A uniformly random policy
+  // scores 0.156 on Platform (mpdqn-rollout, 3000 episodes; standard error of a 200-episode
+  // mean ≈ 0.01); after these ~2 s of training the agent must score at least 0.3 (seed 3
+  // gives 0.35; the full preset reaches 0.99 after 2000 episodes).
+  auto eval = trainer->Evaluate(200);
+  ASSERT_TRUE(eval.ok()) << eval.status();
+  EXPECT_GT(eval->mean_return, 0.3);
+  // The reference's ratio: one update per transition from the threshold on.
+  const LearnerCore& core = trainer->core();
+  EXPECT_EQ(core.updates(), core.transitions_inserted() - 200 + 1);
+}
+
+TEST(LearnerCore, RateLimiterFollowsTheUpdateToDataRatio) {
+  OptionMap o = PlatformPreset();
+  o["updates_per_transition"] = "0.25";
+  o["initial_memory_threshold"] = "10";
+  o["batch_size"] = "8";
+  auto config = TrainerConfigFrom(o).value();
+  LearnerCore core(config.core, torch::kCPU);
+  Episode e;
+  e.observation_size = 9;
+  e.parameter_size = 3;
+  e.observations.assign(21 * 9, 0.1f);
+  e.actions.assign(20, 1);
+  e.params.assign(60, 0.0f);
+  e.rewards.assign(20, 0.01);
+  e.terminal = true;
+  EXPECT_EQ(core.UpdatesOwed(), 0);
+  ASSERT_TRUE(core.InsertEpisode(e).ok());
+  // 20 transitions, start at 10: floor((20 − 10 + 1) · 0.25) = 2 updates owed.
+  EXPECT_EQ(core.UpdatesOwed(), 2);
+  EXPECT_EQ(core.RunOwedUpdates(), 2);
+  EXPECT_EQ(core.UpdatesOwed(), 0);
+  EXPECT_NEAR(core.samples_per_insert(), 2.0 * 8 / 20, 1e-12);
+}
+
+TEST(Agent, CheckpointRoundTripRestoresWeightsOptimiserAndCount) {
+  OptionMap o = PlatformPreset();
+  o["episodes"] = "60";
+  o["initial_memory_threshold"] = "64";
+  auto config = TrainerConfigFrom(o).value();
+  auto trainer = Trainer::Create(config, torch::kCPU).value();
+  ASSERT_TRUE(trainer->Train(1e9, nullptr).ok());
+  Agent& agent = trainer->core().agent();
+  ASSERT_GT(agent.updates(), 0);
+  const std::string path = "/tmp/mpdqn_checkpoint_test_" + std::to_string(getpid()) + ".pt";
+  ASSERT_TRUE(agent.Save(path).ok());
+  auto restored = MakeAgent(config.core.agent, torch::kCPU, 99);
+  ASSERT_TRUE(restored->Load(path).ok());
+  EXPECT_EQ(restored->updates(), agent.updates());
+  const torch::Tensor s = torch::randn({16, 9});
+  EXPECT_TRUE(torch::equal(restored->online()->Act(s).values, agent.online()->Act(s).values));
+  // The same next update from both (optimiser state and targets restored too).
+  Batch batch;
+  std::mt19937_64 rng(5);
+  trainer->core().replay().Sample(64, rng, &batch);
+  const UpdateStats a = agent.Update(batch), b = restored->Update(batch);
+  EXPECT_EQ(a.q_loss, b.q_loss);
+  EXPECT_TRUE(torch::equal(restored->online()->Act(s).values, agent.online()->Act(s).values));
+  EXPECT_EQ(MakeAgent(config.core.agent, torch::kCPU, 1)->Load("/nonexistent.pt").code(),
+            absl::StatusCode::kDataLoss);
+  std::remove(path.c_str());
+}
+
+TEST(TrainerConfig, RejectsUnknownKeysAndBadValues) {
+  OptionMap o = PlatformPreset();
+  o["learning_rate"] = "0.1";
+  EXPECT_EQ(TrainerConfigFrom(o).status().code(), absl::StatusCode::kInvalidArgument);
+  o = PlatformPreset();
+  o["algorithm"] = "dqn";
+  EXPECT_EQ(TrainerConfigFrom(o).status().code(), absl::StatusCode::kInvalidArgument);
+  o = PlatformPreset();
+  o["gamma"] = "1.5";
+  EXPECT_EQ(TrainerConfigFrom(o).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(TrainerConfig, EveryShippedPresetParses) {
+  int presets = 0;
+  for (const char* name : {"platform_mpdqn", "platform_pdqn", "platform_spdqn", "platform_paddpg",
+                           "goal_mpdqn", "goal_pdqn", "goal_spdqn", "goal_paddpg"}) {
+    auto options = LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/" + name + ".conf");
+    ASSERT_TRUE(options.ok()) << options.status();
+    auto config = TrainerConfigFrom(*options);
+    EXPECT_TRUE(config.ok()) << name << ": " << config.status();
+    ++presets;
+  }
+  EXPECT_EQ(presets, 8);
+}
+
+}  // namespace
+}  // namespace mpdqn::learner
