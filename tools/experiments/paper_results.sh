@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Runs mpdqn-train for several algorithms × domains × seeds and appends one JSON line per run
+# (final greedy evaluation + wall time) to a results file; summarise with summarise_results.py.
+#   tools/experiments/paper_results.sh [--episodes-platform N] [--episodes-goal N]
+#        [--seeds "1 2 3"] [--algorithms "mpdqn pdqn"] [--domains "platform goal"] [--out DIR]
+# Defaults: the paper presets' budgets, seeds 1 2 3, MP-DQN and P-DQN, Platform and Goal.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+episodes_platform="" episodes_goal="" seeds="1 2 3" algorithms="mpdqn pdqn" domains="platform goal"
+out=runs/paper-results-$(date +%Y%m%d-%H%M%S)
+while (($#)); do
+  case $1 in
+    --episodes-platform) episodes_platform=$2; shift 2 ;;
+    --episodes-goal) episodes_goal=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --algorithms) algorithms=$2; shift 2 ;;
+    --domains) domains=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+train=${MPDQN_BUILD_DIR:-build}/tools/train/mpdqn-train
+[[ -x $train ]] || { echo "build first: tools/setup.sh" >&2; exit 1; }
+mkdir -p "$out"
+for domain in $domains; do
+  for algorithm in $algorithms; do
+    for seed in $seeds; do
+      name=${domain}_${algorithm}_seed${seed}
+      extra=()
+      [[ $domain == platform && -n $episodes_platform ]] && extra+=(--episodes "$episodes_platform")
+      [[ $domain == goal && -n $episodes_goal ]] && extra+=(--episodes "$episodes_goal")
+      echo "[paper_results] $name ${extra[*]}"
+      start=$SECONDS
+      "$train" --config "deploy/configs/${domain}_${algorithm}.conf" --seed "$seed" "${extra[@]}" \
+        --metrics "$out/$name.jsonl" --progress_every_s 60 >"$out/$name.out" 2>"$out/$name.log"
+      wall=$((SECONDS - start))
+      final=$(grep '"final_eval"' "$out/$name.jsonl" | tail -1)
+      echo "{\"domain\":\"$domain\",\"algorithm\":\"$algorithm\",\"seed\":$seed,\"wall_s\":$wall,\"eval\":$final}" >>"$out/results.jsonl"
+      cat "$out/$name.out"
+    done
+  done
+done
+echo "[paper_results] results in $out/results.jsonl"
