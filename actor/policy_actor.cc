@@ -62,15 +62,13 @@ void PolicyActor::Act(double epsilon, v1::StepRequest* request) {
     std::copy(values.data_ptr<float>(), values.data_ptr<float>() + scores_.size(), scores_.begin());
   }
   const int64_t* a = actions.data_ptr<int64_t>();
-  request->clear_actions();
   for (int i = 0; i < num_envs_; ++i) {
     actions_[i] = static_cast<int>(a[i]);
     float* x = &params_[static_cast<size_t>(i) * param_size_];
     if (epsilon >= 0.0) explorer_.Explore(i, epsilon, &actions_[i], x, &scores_[i * num_actions_]);
-    v1::ParameterisedAction* pa = request->add_actions();
-    pa->set_action(actions_[i]);
-    pa->mutable_params()->Add(x, x + param_size_);
   }
+  request->mutable_actions()->Assign(actions_.begin(), actions_.end());
+  request->mutable_params()->Assign(params_.begin(), params_.end());
 }
 
 void PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finished,

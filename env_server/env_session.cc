@@ -84,20 +84,17 @@ absl::Status EnvSession::Step(const v1::StepRequest& req, v1::StepResponse* out,
   const int n = env_->num_envs(), s = env_->observation_size(), p = env_->spec().parameter_size();
   if (req.actions_size() != n) {
     *kind = "wrong_action_count";
-    return absl::InvalidArgumentError(absl::StrCat("expected ", n, " actions (one per environment), got ",
-                                                   req.actions_size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "expected ", n, " actions (one per environment), got ", req.actions_size()));
   }
-  for (int i = 0; i < n; ++i) {
-    const v1::ParameterisedAction& a = req.actions(i);
-    if (a.params_size() != p) {
-      *kind = "wrong_parameter_count";
-      return absl::InvalidArgumentError(absl::StrCat(
-          "environment ", i, ": expected ", p, " parameters (all actions' blocks), got ",
-          a.params_size()));
-    }
-    actions_[i] = a.action();
-    std::copy(a.params().begin(), a.params().end(), params_.begin() + static_cast<size_t>(i) * p);
+  if (req.params_size() != n * p) {
+    *kind = "wrong_parameter_count";
+    return absl::InvalidArgumentError(absl::StrCat("expected ", n * p, " parameters (", n, " × ",
+                                                   p, ", all actions' blocks), got ",
+                                                   req.params_size()));
   }
+  std::copy(req.actions().begin(), req.actions().end(), actions_.begin());
+  std::copy(req.params().begin(), req.params().end(), params_.begin());
   RETURN_IF_ERROR(env_->Step(actions_, params_, obs_.data(), final_obs_.data(), results_.data(), kind));
   out->mutable_observations()->Add(obs_.begin(), obs_.end());
   out->mutable_rewards()->Reserve(n);

@@ -62,9 +62,8 @@ class EnvServerTest : public ::testing::Test {
   static v1::StepRequest Actions(int n, int num_params, int round, float value = 0.3f) {
     v1::StepRequest step;
     for (int i = 0; i < n; ++i) {
-      v1::ParameterisedAction* a = step.add_actions();
-      a->set_action((i + round) % 3);
-      for (int j = 0; j < num_params; ++j) a->add_params(value);
+      step.add_actions((i + round) % 3);
+      for (int j = 0; j < num_params; ++j) step.add_params(value);
     }
     return step;
   }
@@ -167,12 +166,8 @@ TEST_F(EnvServerTest, SameSeedSameTrajectoryAndMatchesInProcessVectorEnv) {
     ASSERT_TRUE(a->Step(req, &ra).ok());
     ASSERT_TRUE(b->Step(req, &rb).ok());
     ASSERT_TRUE(c->Step(req, &rc).ok());
-    std::vector<int> actions;
-    std::vector<float> params;
-    for (const auto& act : req.actions()) {
-      actions.push_back(act.action());
-      params.insert(params.end(), act.params().begin(), act.params().end());
-    }
+    std::vector<int> actions(req.actions().begin(), req.actions().end());
+    std::vector<float> params(req.params().begin(), req.params().end());
     ASSERT_TRUE(local->Step(actions, params, obs.data(), fin.data(), steps.data()).ok());
     EXPECT_EQ(ra.SerializeAsString(), rb.SerializeAsString());
     if (ra.SerializeAsString() != rc.SerializeAsString()) differs_from_other_seed = true;
@@ -191,10 +186,10 @@ TEST_F(EnvServerTest, OutOfBoundsParametersAreClippedLikeTheReference) {
   auto a = Open("platform", 1, 5), b = Open("platform", 1, 5);
   for (int round = 0; round < 20; ++round) {
     v1::StepRequest ra, rb;
-    ra.add_actions()->set_action(0);
-    rb.add_actions()->set_action(0);
-    for (float v : {1.0f, 0.0f, 0.0f}) ra.mutable_actions(0)->add_params(v);
-    for (float v : {5.0f, 0.0f, 0.0f}) rb.mutable_actions(0)->add_params(v);
+    ra.add_actions(0);
+    rb.add_actions(0);
+    for (float v : {1.0f, 0.0f, 0.0f}) ra.add_params(v);
+    for (float v : {5.0f, 0.0f, 0.0f}) rb.add_params(v);
     v1::StepResponse oa, ob;
     ASSERT_TRUE(a->Step(ra, &oa).ok());
     ASSERT_TRUE(b->Step(rb, &ob).ok());
@@ -249,18 +244,18 @@ TEST_F(EnvServerTest, BadInputGetsInvalidArgumentAndTheSessionKeepsWorking) {
   *req.mutable_step() = Actions(n - 1, 3, 0);
   ExpectRejected(session.get(), req, kInvalid, "expected 4 actions");
   *req.mutable_step() = Actions(n, 3, 0);
-  req.mutable_step()->mutable_actions(2)->set_action(3);
+  req.mutable_step()->set_actions(2, 3);
   ExpectRejected(session.get(), req, kInvalid, "outside [0, 3)");
-  req.mutable_step()->mutable_actions(2)->set_action(-1);
+  req.mutable_step()->set_actions(2, -1);
   ExpectRejected(session.get(), req, kInvalid, "outside [0, 3)");
   *req.mutable_step() = Actions(n, 3, 0);
-  req.mutable_step()->mutable_actions(1)->set_action(0);
-  req.mutable_step()->mutable_actions(1)->set_params(0, std::nanf(""));
+  req.mutable_step()->set_actions(1, 0);  // run: reads parameter 0 of environment 1
+  req.mutable_step()->set_params(1 * 3 + 0, std::nanf(""));
   ExpectRejected(session.get(), req, kInvalid, "nan");
-  req.mutable_step()->mutable_actions(1)->set_params(0, std::numeric_limits<float>::infinity());
+  req.mutable_step()->set_params(1 * 3 + 0, std::numeric_limits<float>::infinity());
   ExpectRejected(session.get(), req, kInvalid, "inf");
   *req.mutable_step() = Actions(n, 2, 0);
-  ExpectRejected(session.get(), req, kInvalid, "expected 3 parameters");
+  ExpectRejected(session.get(), req, kInvalid, "expected 12 parameters");
   req.clear_request();
   ExpectRejected(session.get(), req, kInvalid, "none of open, step, reset");
   req.mutable_reset()->add_env_indices(n);
@@ -272,8 +267,8 @@ TEST_F(EnvServerTest, BadInputGetsInvalidArgumentAndTheSessionKeepsWorking) {
   // A NaN in a parameter the chosen action does not read is harmless: accepted.
   v1::StepResponse out;
   v1::StepRequest ok = Actions(n, 3, 0);
-  ok.mutable_actions(0)->set_action(0);
-  ok.mutable_actions(0)->set_params(2, std::nanf(""));
+  ok.set_actions(0, 0);
+  ok.set_params(2, std::nanf(""));
   EXPECT_TRUE(session->Step(ok, &out).ok());
   // The session still steps normally, and rejected requests changed nothing: it follows the
   // same trajectory as a fresh session of the same seed given only the accepted requests.

@@ -30,6 +30,14 @@ struct ActionPool {
   std::vector<float> params;
 };
 
+// Request r of a 64-request cycle: pool entries r·n .. (r+1)·n.
+void FillStep(const ActionPool& pool, int r, int n, v1::StepRequest* step) {
+  const size_t k = static_cast<size_t>(r) * n;
+  step->mutable_actions()->Add(pool.actions.begin() + k, pool.actions.begin() + k + n);
+  step->mutable_params()->Add(pool.params.begin() + k * pool.p,
+                              pool.params.begin() + (k + n) * pool.p);
+}
+
 void BM_InProcess(benchmark::State& state, const std::string& domain_id) {
   auto domain = domains::DomainRegistry::Global().Create(domain_id).value();
   domain->Seed(7);
@@ -99,14 +107,7 @@ void BM_Grpc(benchmark::State& state, const std::string& domain_id) {
   ActionPool pool(session->opened().spec().actions_size(), p, 64 * n);
   // Pre-built requests: building them is the actor's cost, not the transport's.
   std::vector<v1::StepRequest> requests(64);
-  for (int r = 0; r < 64; ++r) {
-    for (int i = 0; i < n; ++i) {
-      v1::ParameterisedAction* a = requests[r].add_actions();
-      const size_t k = static_cast<size_t>(r) * n + i;
-      a->set_action(pool.actions[k]);
-      a->mutable_params()->Add(pool.params.data() + k * p, pool.params.data() + (k + 1) * p);
-    }
-  }
+  for (int r = 0; r < 64; ++r) FillStep(pool, r, n, &requests[r]);
   v1::StepResponse response;
   size_t round = 0;
   int64_t actions = 0;
@@ -138,14 +139,7 @@ void BM_Session(benchmark::State& state, const std::string& domain_id) {
   const int p = response.open().spec().parameter_size();
   ActionPool pool(response.open().spec().actions_size(), p, 64 * n);
   std::vector<v1::SessionRequest> requests(64);
-  for (int r = 0; r < 64; ++r) {
-    for (int i = 0; i < n; ++i) {
-      v1::ParameterisedAction* a = requests[r].mutable_step()->add_actions();
-      const size_t k = static_cast<size_t>(r) * n + i;
-      a->set_action(pool.actions[k]);
-      a->mutable_params()->Add(pool.params.data() + k * p, pool.params.data() + (k + 1) * p);
-    }
-  }
+  for (int r = 0; r < 64; ++r) FillStep(pool, r, n, requests[r].mutable_step());
   size_t round = 0;
   int64_t actions = 0;
   for (auto _ : state) {

@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   // Parameters uniform in [-1, 1], the scaled action space of every domain.
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
   mpdqn::v1::StepRequest step;
-  for (int i = 0; i < n; ++i) step.add_actions()->mutable_params()->Resize(p, 0.0f);
+  step.mutable_actions()->Resize(n, 0);
+  step.mutable_params()->Resize(n * p, 0.0f);
   mpdqn::v1::StepResponse result;
   const int target = absl::GetFlag(FLAGS_episodes);
   int episodes = 0, goals = 0;
@@ -56,11 +57,8 @@ int main(int argc, char** argv) {
   const absl::Time start = absl::Now();
   absl::Time last_print = start;
   while (episodes < target) {
-    for (int i = 0; i < n; ++i) {
-      mpdqn::v1::ParameterisedAction* a = step.mutable_actions(i);
-      a->set_action(pick(rng));
-      for (int j = 0; j < p; ++j) a->set_params(j, uniform(rng));
-    }
+    for (int i = 0; i < n; ++i) step.set_actions(i, pick(rng));
+    for (int j = 0; j < n * p; ++j) step.set_params(j, uniform(rng));
     if (auto s = (*session)->Step(step, &result); !s.ok()) {
       spdlog::critical("step: {}", s.ToString());
       return 2;
