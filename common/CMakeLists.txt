@@ -8,3 +8,4 @@ target_link_libraries(mpdqn_common PUBLIC absl::status absl::statusor absl::stri
 
 add_subdirectory(grpc)
 add_subdirectory(nets)
+add_subdirectory(wire)

@@ -1,11 +1,14 @@
-// Clean shutdown on SIGINT/SIGTERM: block the signals in every thread (call first thing in
-// main, before any thread starts), then wait for one in the main thread.
+// Clean shutdown on SIGINT/SIGTERM: a process-wide handler (whichever thread the kernel picks,
+// including threads that libraries start before main) records the signal and wakes
+// WaitForTerminationSignal through a pipe. Call InstallTerminationHandler first in main.
 #pragma once
 
 namespace mpdqn {
 
-void BlockTerminationSignals();
+void InstallTerminationHandler();
 // Blocks until SIGINT or SIGTERM arrives; returns the signal number.
 int WaitForTerminationSignal();
+// True once a termination signal arrived.
+bool TerminationRequested();
 
 }  // namespace mpdqn

@@ -35,7 +35,7 @@ int Fail(const absl::Status& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mpdqn::BlockTerminationSignals();
+  mpdqn::InstallTerminationHandler();
   absl::SetProgramUsageMessage("Serves Platform / Goal environments over gRPC.\n  mpdqn-env-server --port 50051");
   absl::ParseCommandLine(argc, argv);
   if (auto s = mpdqn::InitLogging(absl::GetFlag(FLAGS_log_level)); !s.ok()) return Fail(s);

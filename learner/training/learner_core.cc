@@ -55,7 +55,7 @@ int64_t LearnerCore::UpdatesOwed() const {
   const int64_t allowed = static_cast<int64_t>(
       std::floor(static_cast<double>(transitions_inserted() - start + 1) *
                  config_.updates_per_transition));
-  return std::max<int64_t>(0, allowed - updates());
+  return std::max<int64_t>(0, allowed - (updates() - base_updates_));
 }
 
 UpdateStats LearnerCore::Update() {
@@ -76,7 +76,7 @@ int64_t LearnerCore::RunOwedUpdates(int64_t max) {
 
 double LearnerCore::samples_per_insert() const {
   const int64_t t = transitions_inserted();
-  return t ? static_cast<double>(updates() * config_.agent.batch_size) / t : 0.0;
+  return t ? static_cast<double>((updates() - base_updates_) * config_.agent.batch_size) / t : 0.0;
 }
 
 }  // namespace mpdqn::learner

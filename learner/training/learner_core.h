@@ -48,8 +48,11 @@ class LearnerCore {
   int64_t transitions_inserted() const { return replay_.inserted_total(); }
   int64_t updates() const { return agent_->updates(); }
   const UpdateStats& last_update() const { return last_; }
-  // Samples drawn per transition inserted, so far.
+  // Samples drawn per transition inserted, since construction or the last RestartRateLimit.
   double samples_per_insert() const;
+  // After loading a checkpoint: the ratio counts updates from the loaded count on (the replay
+  // starts empty again).
+  void RestartRateLimit() { base_updates_ = updates(); }
 
  private:
   LearnerCoreConfig config_;
@@ -58,6 +61,7 @@ class LearnerCore {
   std::mt19937_64 rng_;
   Batch batch_;
   int64_t episodes_ = 0;
+  int64_t base_updates_ = 0;
   UpdateStats last_;
 };
 

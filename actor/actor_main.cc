@@ -1,0 +1,346 @@
+// mpdqn-actor: steps environments of one or more mpdqn-env-servers with a CPU copy of the
+// learner's policy, explores as the paper does, and streams whole episodes to the learner.
+// Newest weights are applied between steps as they arrive. When the learner or an env
+// server goes away it reconnects with exponential backoff and jitter; the episodes in flight
+// in a lost environment session are dropped (and counted), nothing acknowledged is lost.
+//   mpdqn-actor --config deploy/configs/platform_mpdqn.conf --learner 127.0.0.1:50061 \
+//       --env_servers 127.0.0.1:50051 --num_envs 8 --seed 11 [--eval]
+#include <atomic>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
+#include "actor/exploration.h"
+#include "actor/policy_actor.h"
+#include "actor/remote_environment.h"
+#include "common/config_file.h"
+#include "common/grpc/grpc_util.h"
+#include "common/logging.h"
+#include "common/nets/runtime.h"
+#include "common/signals.h"
+#include "common/status.h"
+#include "common/wire/episode_wire.h"
+#include "mpdqn/v1/learner_service.grpc.pb.h"
+#include "spdlog/spdlog.h"
+
+ABSL_FLAG(std::string, config, "", "Preset file (the learner's): domain and exploration keys.");
+ABSL_FLAG(std::string, set, "", "Overrides, 'key=value,key=value'.");
+ABSL_FLAG(std::string, learner, "127.0.0.1:50061", "Learner address host:port.");
+ABSL_FLAG(std::string, env_servers, "127.0.0.1:50051", "Env servers, comma-separated.");
+ABSL_FLAG(int, num_envs, 8, "Environments in this actor's session.");
+ABSL_FLAG(uint64_t, seed, 1, "Seed of the environments (env i: seed + i) and of exploration.");
+ABSL_FLAG(std::string, actor_id, "", "Name in the learner's status (default: host:pid).");
+ABSL_FLAG(bool, eval, false, "Evaluation actor: greedy, no exploration, episodes only scored.");
+ABSL_FLAG(std::string, auth_token, "", "Bearer token for the learner and env servers.");
+ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token.");
+ABSL_FLAG(int, eval_round, 100, "Evaluation actor: episodes per round (then --eval_pause_s).");
+ABSL_FLAG(double, eval_pause_s, 5.0, "Evaluation actor: pause between rounds (spares the CPU).");
+ABSL_FLAG(int64_t, max_episodes, 0, "Stop after this many episodes (0 = run until signalled).");
+ABSL_FLAG(std::string, summary_file, "", "On exit, write a JSON summary (episodes, steps, ...).");
+ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
+
+namespace mpdqn {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+// Exponential backoff with jitter: 100 ms, 200 ms, ... up to 5 s.
+class Backoff {
+ public:
+  explicit Backoff(uint64_t seed) : rng_(seed) {}
+  void Wait() {
+    const double base = std::min(5.0, 0.1 * (1 << std::min(attempt_++, 6)));
+    const double s = base * std::uniform_real_distribution<double>(0.5, 1.0)(rng_);
+    for (double t = 0; t < s && !g_stop; t += 0.05) absl::SleepFor(absl::Milliseconds(50));
+  }
+  void Reset() { attempt_ = 0; }
+
+ private:
+  int attempt_ = 0;
+  std::mt19937_64 rng_;
+};
+
+// The newest policy the learner pushed, filled by the watcher thread.
+struct LatestPolicy {
+  absl::Mutex mu;
+  uint64_t version ABSL_GUARDED_BY(mu) = 0;
+  bool has_weights ABSL_GUARDED_BY(mu) = false;
+  v1::NetworkArchitecture architecture ABSL_GUARDED_BY(mu);
+  std::vector<nets::NamedTensor> tensors ABSL_GUARDED_BY(mu);
+  double epsilon ABSL_GUARDED_BY(mu) = 1.0;
+};
+
+void WatchPolicy(const ChannelConfig& channel, LatestPolicy* latest, const std::string& actor_id) {
+  Backoff backoff(std::random_device{}());
+  while (!g_stop) {
+    auto ch = MakeChannel(channel);
+    if (!ch.ok()) return;
+    auto stub = v1::LearnerService::NewStub(*ch);
+    grpc::ClientContext context;
+    PrepareContext(&context, channel, absl::InfiniteDuration());
+    v1::WatchPolicyRequest request;
+    request.set_actor_id(actor_id);
+    auto reader = stub->WatchPolicy(&context, request);
+    v1::PolicyUpdate update;
+    while (!g_stop && reader->Read(&update)) {
+      backoff.Reset();
+      absl::MutexLock lock(&latest->mu);
+      latest->epsilon = update.epsilon();
+      if (update.tensors_size() > 0) {
+        latest->version = update.version();
+        latest->architecture = update.architecture();
+        latest->tensors.clear();
+        for (const v1::Tensor& t : update.tensors()) {
+          latest->tensors.push_back({t.name(), {t.shape().begin(), t.shape().end()},
+                                     {t.data().begin(), t.data().end()}});
+        }
+        latest->has_weights = true;
+      }
+    }
+    if (g_stop) context.TryCancel();
+    grpc::Status s = reader->Finish();
+    if (!g_stop) {
+      spdlog::warn("policy stream from {} ended ({}); reconnecting", channel.target, s.error_message());
+      backoff.Wait();
+    }
+  }
+}
+
+absl::StatusOr<nets::NetworkConfig> NetworksFrom(const v1::NetworkArchitecture& a) {
+  nets::NetworkConfig c;
+  ASSIGN_OR_RETURN(c.algorithm, nets::ParseAlgorithm(a.algorithm()));
+  c.state_size = a.state_size();
+  c.param_sizes.assign(a.param_sizes().begin(), a.param_sizes().end());
+  c.q_hidden.assign(a.q_hidden().begin(), a.q_hidden().end());
+  c.actor_hidden.assign(a.actor_hidden().begin(), a.actor_hidden().end());
+  c.q_activation = a.q_activation() == "relu" ? nets::Activation::kReLU : nets::Activation::kLeakyReLU;
+  c.actor_activation =
+      a.actor_activation() == "relu" ? nets::Activation::kReLU : nets::Activation::kLeakyReLU;
+  RETURN_IF_ERROR(c.Validate());
+  return c;
+}
+
+// The episode stream to the learner: one request in flight, resubmitted after a reconnect
+// until acknowledged.
+class EpisodeSink {
+ public:
+  EpisodeSink(ChannelConfig channel, std::string actor_id, bool eval)
+      : channel_(std::move(channel)), actor_id_(std::move(actor_id)), eval_(eval),
+        backoff_(std::random_device{}()) {}
+
+  // Returns false only when stopping.
+  bool Submit(const v1::EpisodeData& episode) {
+    v1::SubmitEpisodesRequest request;
+    request.set_actor_id(actor_id_);
+    request.set_evaluation(eval_);
+    *request.mutable_episode() = episode;
+    while (!g_stop) {
+      if (!stream_ && !Connect()) {
+        backoff_.Wait();
+        continue;
+      }
+      request.set_sequence(++sequence_);
+      v1::SubmitEpisodesResponse response;
+      if (stream_->Write(request) && stream_->Read(&response)) {
+        backoff_.Reset();
+        if (!response.accepted()) {
+          ++rejected_;
+          spdlog::warn("learner rejected an episode: {}", response.error().message());
+          if (response.error().code() == static_cast<int>(absl::StatusCode::kDeadlineExceeded)) {
+            continue;  // back-pressure timeout: resubmit
+          }
+        }
+        return true;
+      }
+      spdlog::warn("episode stream to {} broke; reconnecting", channel_.target);
+      Reset();
+      backoff_.Wait();
+    }
+    return false;
+  }
+  uint64_t rejected() const { return rejected_; }
+  ~EpisodeSink() { Reset(); }
+
+ private:
+  bool Connect() {
+    auto ch = MakeChannel(channel_);
+    if (!ch.ok()) return false;
+    stub_ = v1::LearnerService::NewStub(*ch);
+    context_ = std::make_unique<grpc::ClientContext>();
+    PrepareContext(context_.get(), channel_, absl::InfiniteDuration());
+    stream_ = stub_->SubmitEpisodes(context_.get());
+    return stream_ != nullptr;
+  }
+  void Reset() {
+    if (stream_) {
+      context_->TryCancel();
+      stream_->Finish().ok();
+    }
+    stream_.reset();
+    context_.reset();
+  }
+
+  ChannelConfig channel_;
+  std::string actor_id_;
+  bool eval_;
+  Backoff backoff_;
+  std::unique_ptr<v1::LearnerService::Stub> stub_;
+  std::unique_ptr<grpc::ClientContext> context_;
+  std::unique_ptr<grpc::ClientReaderWriter<v1::SubmitEpisodesRequest, v1::SubmitEpisodesResponse>>
+      stream_;
+  uint64_t sequence_ = 0, rejected_ = 0;
+};
+
+absl::Status Run() {
+  OptionMap options;
+  if (!absl::GetFlag(FLAGS_config).empty()) {
+    ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+  }
+  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  // The actor reads only the domain and exploration keys; the rest is the learner's.
+  OptionReader r(options);
+  ASSIGN_OR_RETURN(std::string domain, r.String("domain", "platform"));
+  ASSIGN_OR_RETURN(actor::ExplorationConfig exploration, actor::ExplorationConfigFrom(r));
+  std::string token = absl::GetFlag(FLAGS_auth_token);
+  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
+    ASSIGN_OR_RETURN(token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
+  }
+  const bool eval = absl::GetFlag(FLAGS_eval);
+  std::string actor_id = absl::GetFlag(FLAGS_actor_id);
+  if (actor_id.empty()) actor_id = (eval ? "eval-" : "actor-") + std::to_string(getpid());
+  const std::vector<std::string> env_servers =
+      absl::StrSplit(absl::GetFlag(FLAGS_env_servers), ',', absl::SkipWhitespace());
+  if (env_servers.empty()) return absl::InvalidArgumentError("--env_servers is empty");
+
+  nets::ConfigureTorchRuntime(1);
+  ChannelConfig learner_channel{absl::GetFlag(FLAGS_learner), token};
+  LatestPolicy latest;
+  std::thread watcher(WatchPolicy, learner_channel, &latest, actor_id);
+  EpisodeSink sink(learner_channel, actor_id, eval);
+
+  // Wait for the first policy.
+  v1::NetworkArchitecture architecture;
+  {
+    absl::MutexLock lock(&latest.mu);
+    while (!latest.has_weights && !g_stop) {
+      latest.mu.AwaitWithTimeout(absl::Condition(&latest.has_weights), absl::Seconds(5));
+      if (!latest.has_weights) spdlog::info("waiting for a policy from {}", learner_channel.target);
+    }
+    architecture = latest.architecture;
+  }
+  if (g_stop) {
+    watcher.join();
+    return absl::OkStatus();
+  }
+  ASSIGN_OR_RETURN(nets::NetworkConfig networks, NetworksFrom(architecture));
+  nets::PolicyNetworks policy(networks);
+  uint64_t applied_version = ~0ull;
+  auto apply_newest = [&]() -> double {
+    absl::MutexLock lock(&latest.mu);
+    if (latest.version != applied_version) {
+      absl::Status s = nets::ImportParameters(latest.tensors, policy->ActingModules());
+      if (!s.ok()) spdlog::error("cannot apply policy {}: {}", latest.version, s.ToString());
+      applied_version = latest.version;
+    }
+    return latest.epsilon;
+  };
+  apply_newest();
+
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  const int num_envs = absl::GetFlag(FLAGS_num_envs);
+  const int64_t max_episodes = absl::GetFlag(FLAGS_max_episodes);
+  int64_t episodes = 0, steps = 0, dropped = 0, sessions = 0;
+  Backoff backoff(seed);
+  while (!g_stop && (max_episodes == 0 || episodes < max_episodes)) {
+    const std::string target = env_servers[sessions % env_servers.size()];
+    v1::OpenSessionRequest open;
+    open.set_domain(domain);
+    open.set_num_envs(num_envs);
+    // A reconnected session gets fresh seeds, never a replay of the previous trajectories.
+    open.set_seed(seed + static_cast<uint64_t>(sessions) * 100003ull);
+    for (const auto& [k, v] : options) {
+      if (absl::StartsWith(k, "domain.")) (*open.mutable_options())[k.substr(7)] = v;
+    }
+    ++sessions;
+    auto env = actor::RemoteEnvironment::Open(ChannelConfig{target, token}, open, absl::Seconds(2));
+    if (!env.ok()) {
+      spdlog::warn("env server {}: {}; retrying", target, env.status().ToString());
+      backoff.Wait();
+      continue;
+    }
+    backoff.Reset();
+    spdlog::info("{}: session with {} envs on {} ({})", actor_id, num_envs, target,
+                 (*env)->spec().id());
+    actor::PolicyActor acting(policy, (*env)->opened(), exploration, seed + sessions);
+    v1::StepRequest request;
+    v1::StepResponse response;
+    std::vector<Episode> finished;
+    std::vector<std::pair<int, actor::EpisodeSummary>> summaries;
+    v1::EpisodeData data;
+    while (!g_stop && (max_episodes == 0 || episodes < max_episodes)) {
+      const double epsilon = apply_newest();
+      acting.Act(eval ? -1.0 : epsilon, &request);
+      if (absl::Status s = (*env)->Step(request, &response); !s.ok()) {
+        dropped += num_envs;
+        spdlog::warn("env server {} failed ({}); {} episodes in flight dropped ({} so far)", target,
+                     s.ToString(), num_envs, dropped);
+        break;
+      }
+      finished.clear();
+      summaries.clear();
+      acting.Observe(response, &finished, &summaries);
+      for (size_t i = 0; i < finished.size(); ++i) {
+        data.Clear();
+        EpisodeToProto(finished[i], &data);
+        data.set_goal_scored(summaries[i].second.goal);
+        data.set_policy_version(applied_version);
+        if (!sink.Submit(data)) break;
+        ++episodes;
+        steps += finished[i].length();
+        if (eval && episodes % absl::GetFlag(FLAGS_eval_round) == 0) {
+          for (double t = 0; t < absl::GetFlag(FLAGS_eval_pause_s) && !g_stop; t += 0.1) {
+            absl::SleepFor(absl::Milliseconds(100));
+          }
+        }
+      }
+    }
+  }
+  spdlog::info("{}: {} episodes ({} steps) submitted, {} in-flight episodes dropped, {} rejected, "
+               "{} sessions", actor_id, episodes, steps, dropped, sink.rejected(), sessions);
+  if (!absl::GetFlag(FLAGS_summary_file).empty()) {
+    std::ofstream(absl::GetFlag(FLAGS_summary_file))
+        << "{\"actor_id\":\"" << actor_id << "\",\"episodes\":" << episodes << ",\"steps\":" << steps
+        << ",\"dropped\":" << dropped << ",\"rejected\":" << sink.rejected()
+        << ",\"sessions\":" << sessions << "}\n";
+  }
+  g_stop = true;
+  watcher.join();
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace mpdqn
+
+int main(int argc, char** argv) {
+  mpdqn::InstallTerminationHandler();
+  absl::SetProgramUsageMessage("An actor process.\n  mpdqn-actor --config ... --learner host:port --env_servers host:port");
+  absl::ParseCommandLine(argc, argv);
+  if (auto s = mpdqn::InitLogging(absl::GetFlag(FLAGS_log_level)); !s.ok()) return 2;
+  std::thread signals([] {
+    mpdqn::WaitForTerminationSignal();
+    mpdqn::g_stop = true;
+  });
+  signals.detach();
+  absl::Status s = mpdqn::Run();
+  if (!s.ok()) {
+    spdlog::critical("mpdqn-actor: {}", s.ToString());
+    return 2;
+  }
+  return 0;
+}

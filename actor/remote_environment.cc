@@ -1,0 +1,16 @@
+#include "actor/remote_environment.h"
+
+#include "common/status.h"
+
+namespace mpdqn::actor {
+
+absl::StatusOr<std::unique_ptr<RemoteEnvironment>> RemoteEnvironment::Open(
+    const ChannelConfig& channel, const v1::OpenSessionRequest& open,
+    absl::Duration connect_timeout) {
+  auto env = std::make_unique<RemoteEnvironment>();
+  ASSIGN_OR_RETURN(env->client_, EnvClient::Connect(channel, connect_timeout));
+  ASSIGN_OR_RETURN(env->session_, env->client_->OpenSession(open));
+  return env;
+}
+
+}  // namespace mpdqn::actor

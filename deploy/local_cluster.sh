@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# A local training cluster on loopback: E env servers, A actors, one evaluation actor and the
+# learner, on free ports, with logs, metrics and checkpoints under one run directory.
+#   deploy/local_cluster.sh up [--config FILE] [--env_servers E] [--actors A] [--num_envs N]
+#                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
+#   deploy/local_cluster.sh status|logs|down [--run_dir DIR]
+# `up` returns once everything is serving and prints progress (mpdqnctl status) every 10 s
+# until --wait_updates updates (0 = return at once); `down` stops everything cleanly (SIGTERM:
+# the learner writes a final checkpoint). The newest run directory is remembered in
+# runs/cluster-latest.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+build=${MPDQN_BUILD_DIR:-build}
+cmd=${1:-}; shift || true
+config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
+while (($#)); do
+  case $1 in
+    --config) config=$2; shift 2 ;;
+    --env_servers) env_servers=$2; shift 2 ;;
+    --actors) actors=$2; shift 2 ;;
+    --num_envs) num_envs=$2; shift 2 ;;
+    --run_dir) run_dir=$2; shift 2 ;;
+    --wait_updates) wait_updates=$2; shift 2 ;;
+    --set) set=$2; shift 2 ;;
+    *) echo "local_cluster: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+[[ -z $run_dir && -L runs/cluster-latest ]] && [[ $cmd != up ]] && run_dir=$(readlink runs/cluster-latest)
+
+wait_port() {  # wait_port FILE PID NAME
+  for _ in $(seq 200); do
+    [[ -s $1 ]] && return 0
+    kill -0 "$2" 2>/dev/null || { echo "local_cluster: $3 exited; see its log" >&2; return 1; }
+    sleep 0.05
+  done
+  echo "local_cluster: $3 did not start" >&2; return 1
+}
+
+status() {
+  "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$run_dir/learner.port")"
+}
+
+case $cmd in
+  up)
+    run_dir=${run_dir:-runs/cluster-$(date +%Y%m%d-%H%M%S)}
+    mkdir -p "$run_dir"/{logs,checkpoints}
+    ln -sfn "$(cd "$run_dir" && pwd)" runs/cluster-latest
+    targets=()
+    for i in $(seq "$env_servers"); do
+      "$build/env_server/mpdqn-env-server" --port=0 --port_file="$run_dir/env$i.port" \
+        >"$run_dir/logs/env$i.log" 2>&1 &
+      echo $! >"$run_dir/env$i.pid"
+      wait_port "$run_dir/env$i.port" $! "env server $i"
+      targets+=("127.0.0.1:$(cat "$run_dir/env$i.port")")
+    done
+    envs=$(IFS=,; echo "${targets[*]}")
+    "$build/learner/service/mpdqn-learner" --config="$config" --set="$set" --port=0 \
+      --port_file="$run_dir/learner.port" --checkpoint_dir="$run_dir/checkpoints" \
+      --metrics="$run_dir/learner_metrics.jsonl" >"$run_dir/logs/learner.log" 2>&1 &
+    echo $! >"$run_dir/learner.pid"
+    wait_port "$run_dir/learner.port" $! learner
+    learner="127.0.0.1:$(cat "$run_dir/learner.port")"
+    for i in $(seq "$actors"); do
+      "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
+        --env_servers="$envs" --num_envs="$num_envs" --seed=$((i * 7919)) --actor_id="actor-$i" \
+        --summary_file="$run_dir/actor-$i.summary.json" >"$run_dir/logs/actor-$i.log" 2>&1 &
+      echo $! >"$run_dir/actor-$i.pid"
+    done
+    "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
+      --env_servers="$envs" --num_envs=10 --seed=424242 --eval --actor_id=eval \
+      >"$run_dir/logs/eval.log" 2>&1 &
+    echo $! >"$run_dir/eval.pid"
+    echo "[cluster] up in $run_dir: learner $learner, env servers $envs, $actors actors + 1 eval actor"
+    if ((wait_updates > 0)); then
+      while true; do
+        sleep 10
+        status || true
+        updates=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" 2>/dev/null |
+          sed -n 's/.*"updates": "\{0,1\}\([0-9]*\).*/\1/p' | head -1)
+        [[ -n $updates ]] && ((updates >= wait_updates)) && break
+      done
+    fi
+    ;;
+  status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status ;;
+  logs) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; tail -n 5 "$run_dir"/logs/*.log ;;
+  down)
+    [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }
+    for f in "$run_dir"/actor-*.pid "$run_dir"/eval.pid "$run_dir"/learner.pid "$run_dir"/env*.pid; do
+      [[ -f $f ]] || continue
+      pid=$(cat "$f")
+      kill -TERM "$pid" 2>/dev/null || true
+      for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+      kill -KILL "$pid" 2>/dev/null || true
+      rm -f "$f"
+    done
+    echo "[cluster] down ($run_dir)"
+    ;;
+  *) echo "usage: deploy/local_cluster.sh up|status|logs|down [options]" >&2; exit 2 ;;
+esac

@@ -1,0 +1,308 @@
+#include "learner/service/learner.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "common/status.h"
+#include "common/wire/episode_wire.h"
+#include "spdlog/spdlog.h"
+
+namespace mpdqn::learner {
+namespace {
+
+const char* ActivationName(nets::Activation a) {
+  return a == nets::Activation::kReLU ? "relu" : "leaky_relu";
+}
+
+uint64_t ResidentBytes() {
+  std::ifstream in("/proc/self/statm");
+  uint64_t pages = 0, resident = 0;
+  in >> pages >> resident;
+  return resident * 4096;
+}
+
+}  // namespace
+
+absl::Status LearnerConfig::Validate() const {
+  RETURN_IF_ERROR(core.Validate());
+  if (publish_every < 1) return absl::InvalidArgumentError("publish_every must be >= 1");
+  if (max_update_backlog < 0) return absl::InvalidArgumentError("max_update_backlog must be >= 0");
+  if (checkpoint_every < 0 || keep_checkpoints < 1) {
+    return absl::InvalidArgumentError("checkpoint_every must be >= 0 and keep_checkpoints >= 1");
+  }
+  return absl::OkStatus();
+}
+
+Learner::Learner(const LearnerConfig& config, torch::Device device)
+    : config_(config), device_(device), core_(std::make_unique<LearnerCore>(config.core, device)) {
+  MPDQN_CHECK_OK(config.Validate());
+  absl::MutexLock lock(&core_mu_);
+  Publish();
+}
+
+Learner::~Learner() { Stop(); }
+
+void Learner::Start() {
+  update_thread_ = std::thread([this] { UpdateLoop(); });
+}
+
+void Learner::Stop() {
+  {
+    absl::MutexLock lock(&core_mu_);
+    stopping_ = true;
+  }
+  if (update_thread_.joinable()) update_thread_.join();
+}
+
+int64_t Learner::updates() {
+  absl::MutexLock lock(&core_mu_);
+  return core_->updates();
+}
+
+void Learner::Publish() {
+  auto snapshot = std::make_shared<PolicySnapshot>();
+  snapshot->version = static_cast<uint64_t>(core_->updates());
+  snapshot->tensors = nets::ExportParameters(core_->agent().online()->ActingModules());
+  absl::MutexLock lock(&policy_mu_);
+  policy_ = std::move(snapshot);
+}
+
+void Learner::UpdateLoop() {
+  absl::MutexLock lock(&core_mu_);
+  int64_t since_publish = 0;
+  while (true) {
+    auto can_work = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
+      return stopping_ || core_->UpdatesOwed() > 0;
+    };
+    core_mu_.Await(absl::Condition(&can_work));
+    if (stopping_) return;
+    core_->Update();
+    updates_rate_.Add(1);
+    if (++since_publish >= config_.publish_every) {
+      since_publish = 0;
+      Publish();
+    }
+    if (config_.checkpoint_every > 0 && core_->updates() % config_.checkpoint_every == 0 &&
+        !config_.checkpoint_dir.empty()) {
+      core_mu_.Unlock();
+      auto path = WriteCheckpoint();
+      if (!path.ok()) spdlog::error("periodic checkpoint failed: {}", path.status().ToString());
+      core_mu_.Lock();
+    }
+  }
+}
+
+void Learner::CountError(const std::string& kind) {
+  absl::MutexLock lock(&stats_mu_);
+  ++errors_[kind];
+}
+
+absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData& data,
+                             bool evaluation, absl::Duration max_wait) {
+  const Episode episode = EpisodeFromProto(data);
+  if (absl::Status s = episode.Validate(); !s.ok()) {
+    CountError("invalid_episode");
+    return s;
+  }
+  const ReplayConfig& rc = config_.core.replay;
+  if (episode.observation_size != rc.observation_size ||
+      episode.parameter_size != rc.parameter_size || episode.score_size != rc.score_size) {
+    CountError("episode_shape_mismatch");
+    return absl::InvalidArgumentError(absl::StrCat(
+        "episode shape (obs ", episode.observation_size, ", params ", episode.parameter_size,
+        ", scores ", episode.score_size, ") does not match the learner's domain (",
+        rc.observation_size, ", ", rc.parameter_size, ", ", rc.score_size, ")"));
+  }
+  if (!evaluation) {
+    absl::MutexLock lock(&core_mu_);
+    if (config_.max_update_backlog > 0) {
+      auto caught_up = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
+        return stopping_ || core_->UpdatesOwed() <= config_.max_update_backlog;
+      };
+      if (!core_mu_.AwaitWithTimeout(absl::Condition(&caught_up), max_wait)) {
+        return absl::DeadlineExceededError("learner is behind on updates; resubmit later");
+      }
+    }
+    if (stopping_) return absl::UnavailableError("learner is shutting down");
+    RETURN_IF_ERROR(core_->InsertEpisode(episode));
+    ++global_episodes_;
+    episodes_rate_.Add(1);
+    steps_rate_.Add(episode.length());
+  }
+  absl::MutexLock lock(&stats_mu_);
+  ActorInfo& a = actors_[actor_id];
+  a.last_seen = absl::Now();
+  a.episodes += 1;
+  a.steps += episode.length();
+  a.last_version = data.policy_version();
+  a.evaluation = evaluation;
+  if (evaluation) {
+    ++eval_episodes_;
+    recent_eval_.emplace_back(episode.undiscounted_return(), data.goal_scored(), episode.length());
+    if (recent_eval_.size() > 100) recent_eval_.pop_front();
+  } else {
+    steps_received_ += episode.length();
+    recent_train_.emplace_back(episode.undiscounted_return(), data.goal_scored());
+    if (recent_train_.size() > 100) recent_train_.pop_front();
+  }
+  return absl::OkStatus();
+}
+
+std::shared_ptr<const PolicySnapshot> Learner::WaitForPolicy(uint64_t known_version,
+                                                             absl::Duration max_wait) {
+  absl::MutexLock lock(&policy_mu_);
+  auto newer = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(policy_mu_) {
+    return policy_->version > known_version;
+  };
+  policy_mu_.AwaitWithTimeout(absl::Condition(&newer), max_wait);
+  return policy_;
+}
+
+void Learner::FillArchitecture(v1::NetworkArchitecture* out) const {
+  const nets::NetworkConfig& n = config_.core.agent.networks;
+  out->set_algorithm(nets::AlgorithmName(n.algorithm));
+  out->set_state_size(n.state_size);
+  out->mutable_param_sizes()->Assign(n.param_sizes.begin(), n.param_sizes.end());
+  out->mutable_q_hidden()->Assign(n.q_hidden.begin(), n.q_hidden.end());
+  out->mutable_actor_hidden()->Assign(n.actor_hidden.begin(), n.actor_hidden.end());
+  out->set_q_activation(ActivationName(n.q_activation));
+  out->set_actor_activation(ActivationName(n.actor_activation));
+}
+
+void Learner::FillStatus(v1::LearnerStatusResponse* out) {
+  const nets::NetworkConfig& n = config_.core.agent.networks;
+  out->set_algorithm(nets::AlgorithmName(n.algorithm));
+  out->set_domain(config_.domain);
+  out->set_device(device_.str());
+  out->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - start_));
+  uint64_t version;
+  {
+    absl::MutexLock lock(&policy_mu_);
+    version = policy_->version;
+  }
+  out->set_policy_version(version);
+  {
+    absl::MutexLock lock(&core_mu_);
+    out->set_updates(core_->updates());
+    out->set_replay_size(core_->replay().size());
+    out->set_replay_bytes(core_->replay().bytes());
+    out->set_samples_per_insert(core_->samples_per_insert());
+    out->set_samples_per_insert_target(config_.core.updates_per_transition *
+                                       config_.core.agent.batch_size);
+    out->set_q_loss(core_->last_update().q_loss);
+    out->set_actor_objective(core_->last_update().actor_objective);
+  }
+  out->set_updates_per_second(updates_rate_.PerSecond());
+  out->set_episodes_per_second(episodes_rate_.PerSecond());
+  out->set_steps_per_second(steps_rate_.PerSecond());
+  out->set_episodes_received(global_episodes());
+  out->set_epsilon(epsilon());
+  out->set_resident_memory_bytes(ResidentBytes());
+  absl::MutexLock lock(&stats_mu_);
+  out->set_steps_received(steps_received_);
+  const absl::Time now = absl::Now();
+  for (const auto& [id, a] : actors_) {
+    v1::ActorStatus* s = out->add_actors();
+    s->set_actor_id(id);
+    s->set_last_seen_s_ago(absl::ToDoubleSeconds(now - a.last_seen));
+    s->set_episodes(a.episodes);
+    s->set_steps(a.steps);
+    s->set_policy_lag(version > a.last_version ? version - a.last_version : 0);
+    s->set_evaluation(a.evaluation);
+  }
+  if (!recent_train_.empty()) {
+    double r = 0, g = 0;
+    for (const auto& [ret, goal] : recent_train_) {
+      r += ret;
+      g += goal;
+    }
+    out->set_recent_return(r / recent_train_.size());
+    out->set_recent_p_goal(g / recent_train_.size());
+  }
+  if (!recent_eval_.empty()) {
+    double r = 0, g = 0, steps = 0;
+    for (const auto& [ret, goal, length] : recent_eval_) {
+      r += ret;
+      g += goal;
+      if (goal) steps += length;
+    }
+    out->set_eval_return(r / recent_eval_.size());
+    out->set_eval_p_goal(g / recent_eval_.size());
+    out->set_eval_steps_to_goal(g > 0 ? steps / g : 0.0);
+  }
+  out->set_eval_episodes(eval_episodes_);
+  for (const auto& [kind, count] : errors_) {
+    v1::ErrorCount* e = out->add_errors();
+    e->set_kind(kind);
+    e->set_count(count);
+  }
+}
+
+absl::StatusOr<std::string> Learner::WriteCheckpoint() {
+  if (config_.checkpoint_dir.empty()) {
+    return absl::FailedPreconditionError("no --checkpoint_dir configured");
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(config_.checkpoint_dir, ec);
+  std::string path;
+  {
+    absl::MutexLock lock(&core_mu_);
+    path = absl::StrCat(config_.checkpoint_dir, "/checkpoint-", core_->updates(), ".pt");
+    const std::string tmp = path + ".tmp";
+    RETURN_IF_ERROR(core_->agent().Save(tmp));
+    // The global episode count (it drives ε) goes beside the checkpoint, written first.
+    {
+      std::ofstream meta(path + ".meta.tmp");
+      meta << "global_episodes " << global_episodes() << "\n";
+      if (!meta) return absl::InternalError("writing checkpoint metadata");
+    }
+    fs::rename(path + ".meta.tmp", path + ".meta", ec);
+    fs::rename(tmp, path, ec);
+    if (ec) return absl::InternalError(absl::StrCat("renaming checkpoint: ", ec.message()));
+  }
+  std::vector<fs::path> all;
+  for (const auto& entry : fs::directory_iterator(config_.checkpoint_dir, ec)) {
+    if (entry.path().extension() == ".pt") all.push_back(entry.path());
+  }
+  std::sort(all.begin(), all.end(), [](const fs::path& a, const fs::path& b) {
+    return fs::last_write_time(a) > fs::last_write_time(b);
+  });
+  for (size_t i = config_.keep_checkpoints; i < all.size(); ++i) {
+    fs::remove(all[i], ec);
+    fs::remove(all[i].string() + ".meta", ec);
+  }
+  return path;
+}
+
+absl::Status Learner::Resume() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path newest;
+  for (const auto& entry : fs::directory_iterator(config_.checkpoint_dir, ec)) {
+    if (entry.path().extension() != ".pt") continue;
+    if (newest.empty() || fs::last_write_time(entry.path()) > fs::last_write_time(newest)) {
+      newest = entry.path();
+    }
+  }
+  if (newest.empty()) {
+    return absl::NotFoundError(absl::StrCat("no checkpoint in '", config_.checkpoint_dir, "'"));
+  }
+  absl::MutexLock lock(&core_mu_);
+  RETURN_IF_ERROR(core_->agent().Load(newest.string()));
+  core_->RestartRateLimit();
+  std::ifstream meta(newest.string() + ".meta");
+  std::string key;
+  uint64_t episodes = 0;
+  if (meta >> key >> episodes && key == "global_episodes") global_episodes_ = episodes;
+  Publish();
+  spdlog::info("resumed from {} at {} updates, {} episodes", newest.string(), core_->updates(),
+               global_episodes_.load());
+  return absl::OkStatus();
+}
+
+}  // namespace mpdqn::learner

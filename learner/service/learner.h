@@ -1,0 +1,103 @@
+// Learner: the learner process's state without gRPC — LearnerCore (replay, agent, rate limiter)
+// driven by an update thread, episodes submitted by any number of actors (with back-pressure
+// when updates fall behind), versioned policy snapshots for the weight push, evaluation
+// scores, status figures and atomic checkpoints.
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "actor/exploration.h"
+#include "common/rate_meter.h"
+#include "learner/training/learner_core.h"
+#include "mpdqn/v1/learner_service.pb.h"
+
+namespace mpdqn::learner {
+
+struct LearnerConfig {
+  LearnerCoreConfig core;
+  actor::EpsilonSchedule epsilon;  // reported to actors with the global episode count
+  std::string domain;              // for status
+  int64_t publish_every = 50;      // updates between policy versions
+  // Back-pressure: an episode's acknowledgement waits while more than this many updates are
+  // owed (the actors then slow down to the learner's pace). 0 = never wait.
+  int64_t max_update_backlog = 2000;
+  std::string checkpoint_dir;      // empty = no checkpoints
+  int64_t checkpoint_every = 0;    // updates between periodic checkpoints (0 = off)
+  int keep_checkpoints = 3;
+  absl::Status Validate() const;
+};
+
+// An immutable published policy.
+struct PolicySnapshot {
+  uint64_t version = 0;
+  std::vector<nets::NamedTensor> tensors;
+};
+
+class Learner {
+ public:
+  Learner(const LearnerConfig& config, torch::Device device);
+  ~Learner();  // stops the update thread
+
+  // Restores the newest checkpoint in config.checkpoint_dir (NotFound if there is none).
+  absl::Status Resume();
+  void Start();
+  void Stop();
+
+  // Validates and stores (or, for evaluation, scores) one episode. Waits up to `max_wait`
+  // for the update backlog to shrink first; DeadlineExceeded if it does not (not stored).
+  absl::Status Submit(const std::string& actor_id, const v1::EpisodeData& episode,
+                      bool evaluation, absl::Duration max_wait);
+  // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
+  std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
+                                                      absl::Duration max_wait);
+  void FillArchitecture(v1::NetworkArchitecture* out) const;
+  uint64_t global_episodes() const { return global_episodes_.load(); }
+  double epsilon() const { return config_.epsilon.Value(global_episodes()); }
+  void FillStatus(v1::LearnerStatusResponse* out);
+  void CountError(const std::string& kind);
+  // Writes checkpoint-<updates>.pt atomically (temp file + rename), keeps the newest N.
+  absl::StatusOr<std::string> WriteCheckpoint();
+  int64_t updates();
+
+ private:
+  void UpdateLoop();
+  void Publish() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
+
+  const LearnerConfig config_;
+  const torch::Device device_;
+  const absl::Time start_ = absl::Now();
+
+  absl::Mutex core_mu_;
+  std::unique_ptr<LearnerCore> core_ ABSL_GUARDED_BY(core_mu_);
+  bool stopping_ ABSL_GUARDED_BY(core_mu_) = false;
+  std::thread update_thread_;
+
+  absl::Mutex policy_mu_;
+  std::shared_ptr<const PolicySnapshot> policy_ ABSL_GUARDED_BY(policy_mu_);
+
+  std::atomic<uint64_t> global_episodes_{0};
+  RateMeter updates_rate_, episodes_rate_, steps_rate_;
+
+  struct ActorInfo {
+    absl::Time last_seen;
+    uint64_t episodes = 0, steps = 0, last_version = 0;
+    bool evaluation = false;
+  };
+  absl::Mutex stats_mu_;
+  std::map<std::string, ActorInfo> actors_ ABSL_GUARDED_BY(stats_mu_);
+  std::deque<std::pair<double, bool>> recent_train_ ABSL_GUARDED_BY(stats_mu_);
+  std::deque<std::tuple<double, bool, int>> recent_eval_ ABSL_GUARDED_BY(stats_mu_);
+  uint64_t eval_episodes_ ABSL_GUARDED_BY(stats_mu_) = 0;
+  std::map<std::string, uint64_t> errors_ ABSL_GUARDED_BY(stats_mu_);
+  uint64_t steps_received_ ABSL_GUARDED_BY(stats_mu_) = 0;
+};
+
+}  // namespace mpdqn::learner

@@ -1,0 +1,164 @@
+// mpdqn-learner: the learner process — replay, updates (GPU when asked and present), weight
+// push, status, checkpoints. Actors connect to it (mpdqn-actor).
+//   mpdqn-learner --config deploy/configs/platform_mpdqn.conf --port 50061 \
+//       --checkpoint_dir runs/x/checkpoints [--resume]
+#include <fstream>
+
+#include <torch/cuda.h>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_format.h"
+#include "common/config_file.h"
+#include "common/grpc/grpc_util.h"
+#include "common/logging.h"
+#include "common/nets/runtime.h"
+#include "common/signals.h"
+#include "common/status.h"
+#include "learner/service/learner_service.h"
+#include "learner/single_process/trainer.h"
+#include "spdlog/spdlog.h"
+
+ABSL_FLAG(std::string, config, "", "Preset file (deploy/configs/*.conf).");
+ABSL_FLAG(std::string, set, "", "Overrides, 'key=value,key=value'.");
+ABSL_FLAG(std::string, address, "127.0.0.1", "Listen address (loopback by default).");
+ABSL_FLAG(int, port, 50061, "Port; 0 picks a free one (see --port_file).");
+ABSL_FLAG(std::string, port_file, "", "Write the bound port here once serving.");
+ABSL_FLAG(std::string, auth_token, "", "Bearer token every call must carry.");
+ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token.");
+ABSL_FLAG(bool, insecure, false, "Allow a non-loopback address without a token.");
+ABSL_FLAG(std::string, device, "auto", "auto, cpu or cuda.");
+ABSL_FLAG(int, threads, 1, "Torch intra-op threads.");
+ABSL_FLAG(std::string, checkpoint_dir, "", "Directory for checkpoints (atomic, newest N kept).");
+ABSL_FLAG(int64_t, checkpoint_every, 10000, "Updates between periodic checkpoints (0 = off).");
+ABSL_FLAG(int, keep_checkpoints, 3, "Checkpoints kept.");
+ABSL_FLAG(bool, resume, false, "Start from the newest checkpoint in --checkpoint_dir.");
+ABSL_FLAG(int64_t, publish_every, 50, "Updates between published policy versions.");
+ABSL_FLAG(int64_t, max_update_backlog, 2000, "Delay acknowledgements while more updates are owed.");
+ABSL_FLAG(std::string, metrics, "", "Append a JSON-lines status record here every 10 s.");
+ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
+
+namespace mpdqn {
+namespace {
+
+absl::StatusOr<torch::Device> PickDevice(const std::string& name) {
+  const bool cuda = torch::cuda::is_available();
+  if (name == "cpu") return torch::Device(torch::kCPU);
+  if (name == "cuda") {
+    if (!cuda) {
+      return absl::FailedPreconditionError(
+          "--device=cuda, but this LibTorch build has no CUDA support or no GPU is visible");
+    }
+    return torch::Device(torch::kCUDA);
+  }
+  if (name == "auto") return cuda ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  return absl::InvalidArgumentError("--device must be auto, cpu or cuda");
+}
+
+absl::Status Run() {
+  OptionMap options;
+  if (absl::GetFlag(FLAGS_config).empty()) return absl::InvalidArgumentError("--config is required");
+  ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
+  ASSIGN_OR_RETURN(learner::TrainerConfig trainer, learner::TrainerConfigFrom(options));
+  torch::manual_seed(trainer.seed);
+  ASSIGN_OR_RETURN(torch::Device device, PickDevice(absl::GetFlag(FLAGS_device)));
+
+  learner::LearnerConfig config;
+  config.core = trainer.core;
+  config.epsilon = trainer.exploration.epsilon;
+  config.domain = trainer.domain;
+  config.publish_every = absl::GetFlag(FLAGS_publish_every);
+  config.max_update_backlog = absl::GetFlag(FLAGS_max_update_backlog);
+  config.checkpoint_dir = absl::GetFlag(FLAGS_checkpoint_dir);
+  config.checkpoint_every = absl::GetFlag(FLAGS_checkpoint_every);
+  config.keep_checkpoints = absl::GetFlag(FLAGS_keep_checkpoints);
+  RETURN_IF_ERROR(config.Validate());
+  learner::Learner learner(config, device);
+  if (absl::GetFlag(FLAGS_resume)) {
+    if (config.checkpoint_dir.empty()) return absl::InvalidArgumentError("--resume needs --checkpoint_dir");
+    RETURN_IF_ERROR(learner.Resume());
+  }
+
+  ServerConfig server;
+  server.address = absl::GetFlag(FLAGS_address);
+  server.port = absl::GetFlag(FLAGS_port);
+  server.auth_token = absl::GetFlag(FLAGS_auth_token);
+  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
+    ASSIGN_OR_RETURN(server.auth_token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
+  }
+  server.insecure = absl::GetFlag(FLAGS_insecure);
+  learner::LearnerServiceImpl service(&learner, server.auth_token);
+  ASSIGN_OR_RETURN(StartedServer started, StartServer(server, {&service}));
+  learner.Start();
+  spdlog::info("mpdqn-learner: {} on {} ({}), device {}, listening on {}:{}",
+               nets::AlgorithmName(config.core.agent.networks.algorithm), config.domain,
+               absl::GetFlag(FLAGS_config), device.str(), server.address, started.port);
+  if (!absl::GetFlag(FLAGS_port_file).empty()) {
+    const std::string path = absl::GetFlag(FLAGS_port_file);
+    std::ofstream(path + ".tmp") << started.port << "\n";
+    std::rename((path + ".tmp").c_str(), path.c_str());
+  }
+
+  std::atomic<bool> done{false};
+  std::thread metrics([&] {
+    std::ofstream out;
+    if (!absl::GetFlag(FLAGS_metrics).empty()) out.open(absl::GetFlag(FLAGS_metrics), std::ios::app);
+    while (!done) {
+      for (int i = 0; i < 100 && !done; ++i) absl::SleepFor(absl::Milliseconds(100));
+      v1::LearnerStatusResponse s;
+      learner.FillStatus(&s);
+      spdlog::info("updates {} ({:.0f}/s), episodes {} ({:.1f}/s), steps {}, replay {}, return(100) {:.4f}, "
+                   "eval return {:.4f} P(goal) {:.3f}, eps {:.3f}, actors {}",
+                   s.updates(), s.updates_per_second(), s.episodes_received(),
+                   s.episodes_per_second(), s.steps_received(), s.replay_size(), s.recent_return(),
+                   s.eval_return(), s.eval_p_goal(), s.epsilon(), s.actors_size());
+      if (out.is_open()) {
+        out << absl::StrFormat(
+                   "{\"kind\":\"learner_status\",\"uptime_s\":%.1f,\"updates\":%d,\"episodes\":%d,"
+                   "\"steps\":%d,\"recent_return\":%.6f,\"eval_return\":%.6f,\"eval_p_goal\":%.4f,"
+                   "\"eval_episodes\":%d,\"updates_per_s\":%.1f,\"steps_per_s\":%.1f}",
+                   s.uptime_s(), s.updates(), s.episodes_received(), s.steps_received(),
+                   s.recent_return(), s.eval_return(), s.eval_p_goal(), s.eval_episodes(),
+                   s.updates_per_second(), s.steps_per_second())
+            << "\n"
+            << std::flush;
+      }
+    }
+  });
+  const int sig = WaitForTerminationSignal();
+  spdlog::info("signal {}: stopping", sig);
+  done = true;
+  metrics.join();
+  service.BeginShutdown();
+  learner.Stop();
+  if (!config.checkpoint_dir.empty()) {
+    auto path = learner.WriteCheckpoint();
+    if (path.ok()) {
+      spdlog::info("final checkpoint {}", *path);
+    } else {
+      spdlog::error("final checkpoint failed: {}", path.status().ToString());
+    }
+  }
+  started.server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  started.server->Wait();
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace mpdqn
+
+int main(int argc, char** argv) {
+  mpdqn::InstallTerminationHandler();
+  absl::SetProgramUsageMessage("The learner process.\n  mpdqn-learner --config deploy/configs/platform_mpdqn.conf");
+  absl::ParseCommandLine(argc, argv);
+  if (auto s = mpdqn::InitLogging(absl::GetFlag(FLAGS_log_level)); !s.ok()) return 2;
+  absl::Status s = mpdqn::Run();
+  if (!s.ok()) {
+    spdlog::critical("mpdqn-learner: {}", s.ToString());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,87 @@
+#include "learner/service/learner_service.h"
+
+#include "common/grpc/grpc_util.h"
+
+namespace mpdqn::learner {
+
+grpc::Status LearnerServiceImpl::Authenticate(const grpc::ServerContext& context) {
+  grpc::Status s = CheckAuth(context, auth_token_);
+  if (!s.ok()) learner_->CountError("unauthenticated");
+  return s;
+}
+
+grpc::Status LearnerServiceImpl::SubmitEpisodes(
+    grpc::ServerContext* context,
+    grpc::ServerReaderWriter<v1::SubmitEpisodesResponse, v1::SubmitEpisodesRequest>* stream) {
+  if (grpc::Status s = Authenticate(*context); !s.ok()) return s;
+  v1::SubmitEpisodesRequest request;
+  v1::SubmitEpisodesResponse response;
+  while (!shutting_down_ && stream->Read(&request)) {
+    response.Clear();
+    response.set_sequence(request.sequence());
+    const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
+    absl::Status s = request.has_episode()
+                         ? learner_->Submit(actor, request.episode(), request.evaluation(),
+                                            absl::Seconds(30))
+                         : absl::InvalidArgumentError("request carries no episode");
+    response.set_accepted(s.ok());
+    if (!s.ok()) {
+      response.mutable_error()->set_code(static_cast<int>(s.code()));
+      response.mutable_error()->set_message(std::string(s.message()));
+    }
+    response.set_global_episodes(learner_->global_episodes());
+    if (!stream->Write(response)) break;
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status LearnerServiceImpl::WatchPolicy(grpc::ServerContext* context,
+                                             const v1::WatchPolicyRequest* request,
+                                             grpc::ServerWriter<v1::PolicyUpdate>* writer) {
+  if (grpc::Status s = Authenticate(*context); !s.ok()) return s;
+  uint64_t sent_version = 0;
+  bool first = true;
+  v1::PolicyUpdate update;
+  while (!shutting_down_ && !context->IsCancelled()) {
+    // A new version, or once a second the episode count alone (ε keeps moving).
+    auto snapshot = learner_->WaitForPolicy(first ? 0 : sent_version, absl::Seconds(1));
+    update.Clear();
+    update.set_version(snapshot->version);
+    update.set_global_episodes(learner_->global_episodes());
+    update.set_epsilon(learner_->epsilon());
+    if (first || snapshot->version != sent_version) {
+      learner_->FillArchitecture(update.mutable_architecture());
+      for (const nets::NamedTensor& t : snapshot->tensors) {
+        v1::Tensor* out = update.add_tensors();
+        out->set_name(t.name);
+        out->mutable_shape()->Assign(t.shape.begin(), t.shape.end());
+        out->mutable_data()->Assign(t.data.begin(), t.data.end());
+      }
+      sent_version = snapshot->version;
+      first = false;
+    }
+    if (!writer->Write(update)) break;
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status LearnerServiceImpl::GetStatus(grpc::ServerContext* context,
+                                           const v1::LearnerStatusRequest* request,
+                                           v1::LearnerStatusResponse* response) {
+  if (grpc::Status s = Authenticate(*context); !s.ok()) return s;
+  learner_->FillStatus(response);
+  return grpc::Status::OK;
+}
+
+grpc::Status LearnerServiceImpl::Checkpoint(grpc::ServerContext* context,
+                                            const v1::CheckpointRequest* request,
+                                            v1::CheckpointResponse* response) {
+  if (grpc::Status s = Authenticate(*context); !s.ok()) return s;
+  auto path = learner_->WriteCheckpoint();
+  if (!path.ok()) return ToGrpcStatus(path.status());
+  response->set_path(*path);
+  response->set_updates(learner_->updates());
+  return grpc::Status::OK;
+}
+
+}  // namespace mpdqn::learner

@@ -1,0 +1,2 @@
+add_executable(mpdqnctl mpdqnctl_main.cc)
+target_link_libraries(mpdqnctl PRIVATE mpdqn::proto mpdqn::grpc_util absl::flags absl::flags_parse)
