@@ -255,7 +255,8 @@ absl::Status Run() {
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
   const int num_envs = absl::GetFlag(FLAGS_num_envs);
   const int64_t max_episodes = absl::GetFlag(FLAGS_max_episodes);
-  int64_t episodes = 0, steps = 0, dropped = 0, sessions = 0;
+  int64_t episodes = 0, steps = 0, dropped = 0, sessions = 0, goals = 0;
+  double return_sum = 0.0;
   Backoff backoff(seed);
   while (!g_stop && (max_episodes == 0 || episodes < max_episodes)) {
     const std::string target = env_servers[sessions % env_servers.size()];
@@ -278,6 +279,14 @@ absl::Status Run() {
     spdlog::info("{}: session with {} envs on {} ({})", actor_id, num_envs, target,
                  (*env)->spec().id());
     actor::PolicyActor acting(policy, (*env)->opened(), exploration, seed + sessions);
+    // An evaluation with a fixed number of episodes takes environment i's first m_i episodes
+    // (Σ m_i = max_episodes), so short episodes are not over-counted.
+    std::vector<int64_t> quota(num_envs, -1);
+    if (eval && max_episodes > 0) {
+      for (int i = 0; i < num_envs; ++i) {
+        quota[i] = (max_episodes - episodes) / num_envs + (i < (max_episodes - episodes) % num_envs);
+      }
+    }
     v1::StepRequest request;
     v1::StepResponse response;
     std::vector<Episode> finished;
@@ -296,6 +305,9 @@ absl::Status Run() {
       summaries.clear();
       acting.Observe(response, &finished, &summaries);
       for (size_t i = 0; i < finished.size(); ++i) {
+        int64_t& left = quota[summaries[i].first];
+        if (left == 0) continue;
+        if (left > 0) --left;
         data.Clear();
         EpisodeToProto(finished[i], &data);
         data.set_goal_scored(summaries[i].second.goal);
@@ -303,6 +315,8 @@ absl::Status Run() {
         if (!sink.Submit(data)) break;
         ++episodes;
         steps += finished[i].length();
+        return_sum += summaries[i].second.episode_return;
+        goals += summaries[i].second.goal;
         if (eval && episodes % absl::GetFlag(FLAGS_eval_round) == 0) {
           for (double t = 0; t < absl::GetFlag(FLAGS_eval_pause_s) && !g_stop; t += 0.1) {
             absl::SleepFor(absl::Milliseconds(100));
@@ -317,7 +331,9 @@ absl::Status Run() {
     std::ofstream(absl::GetFlag(FLAGS_summary_file))
         << "{\"actor_id\":\"" << actor_id << "\",\"episodes\":" << episodes << ",\"steps\":" << steps
         << ",\"dropped\":" << dropped << ",\"rejected\":" << sink.rejected()
-        << ",\"sessions\":" << sessions << "}\n";
+        << ",\"sessions\":" << sessions
+        << ",\"mean_return\":" << (episodes ? return_sum / episodes : 0.0)
+        << ",\"p_goal\":" << (episodes ? static_cast<double>(goals) / episodes : 0.0) << "}\n";
   }
   g_stop = true;
   watcher.join();

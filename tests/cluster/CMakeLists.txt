@@ -1,0 +1,11 @@
+# End-to-end tests of the distributed runtime with real processes on loopback ports.
+add_executable(cluster_test cluster_test.cc)
+target_link_libraries(cluster_test PRIVATE mpdqn::proto mpdqn::grpc_util mpdqn_process_testing
+                      GTest::gtest_main)
+target_compile_definitions(cluster_test PRIVATE
+  MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MPDQN_ENV_SERVER_BIN="$<TARGET_FILE:mpdqn-env-server>"
+  MPDQN_LEARNER_BIN="$<TARGET_FILE:mpdqn-learner>"
+  MPDQN_ACTOR_BIN="$<TARGET_FILE:mpdqn-actor>")
+add_dependencies(cluster_test mpdqn-env-server mpdqn-learner mpdqn-actor)
+gtest_discover_tests(cluster_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

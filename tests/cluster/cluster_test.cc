@@ -1,0 +1,193 @@
+// The distributed runtime with real processes on loopback ports: env server, learner and
+// actors train and beat a random policy; the counts agree across roles; an actor killed with
+// SIGKILL and restarted, an env server killed and restarted, and a learner stopped and
+// restarted with --resume are all recovered from while training goes on.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <functional>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "common/grpc/grpc_util.h"
+#include "mpdqn/v1/learner_service.grpc.pb.h"
+#include "tests/testing/process.h"
+
+namespace mpdqn::testing {
+namespace {
+
+const std::string kConfig = std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/platform_mpdqn.conf";
+// Small, fast settings (the unit-test smoke run's): updates start early, ε decays quickly.
+const std::string kSet =
+    "batch_size=64,initial_memory_threshold=200,epsilon_episodes=300,seed=3";
+
+class Cluster {
+ public:
+  Cluster() : dir_(MakeTempDir("mpdqn-cluster-test-")) {}
+
+  bool StartEnv(int port = 0) {
+    std::remove((dir_ + "/env.port").c_str());
+    if (!env_.Start({MPDQN_ENV_SERVER_BIN, "--port=" + std::to_string(port),
+                     "--port_file=" + dir_ + "/env.port"},
+                    dir_ + "/env.log")) {
+      return false;
+    }
+    env_port_ = WaitForPortFile(dir_ + "/env.port", absl::Seconds(20));
+    return env_port_ > 0;
+  }
+  bool StartLearner(int port = 0, bool resume = false) {
+    std::remove((dir_ + "/learner.port").c_str());
+    std::vector<std::string> argv = {MPDQN_LEARNER_BIN, "--config=" + kConfig, "--set=" + kSet,
+                                     "--port=" + std::to_string(port),
+                                     "--port_file=" + dir_ + "/learner.port",
+                                     "--checkpoint_dir=" + dir_ + "/checkpoints",
+                                     "--publish_every=20"};
+    if (resume) argv.push_back("--resume");
+    if (!learner_.Start(argv, dir_ + "/learner.log")) return false;
+    learner_port_ = WaitForPortFile(dir_ + "/learner.port", absl::Seconds(30));
+    if (learner_port_ == 0) return false;
+    stub_ = v1::LearnerService::NewStub(
+        MakeChannel(ChannelConfig{"127.0.0.1:" + std::to_string(learner_port_)}).value());
+    return true;
+  }
+  std::vector<std::string> ActorArgs(const std::string& id, int64_t max_episodes, bool eval) {
+    std::vector<std::string> argv = {
+        MPDQN_ACTOR_BIN, "--config=" + kConfig, "--set=" + kSet,
+        "--learner=127.0.0.1:" + std::to_string(learner_port_),
+        "--env_servers=127.0.0.1:" + std::to_string(env_port_), "--num_envs=4",
+        "--actor_id=" + id, "--seed=" + std::to_string(std::hash<std::string>()(id) % 100000),
+        "--max_episodes=" + std::to_string(max_episodes), "--summary_file=" + Summary(id)};
+    if (eval) {
+      argv.push_back("--eval");
+      argv.push_back("--eval_pause_s=0");
+    }
+    return argv;
+  }
+  std::string Summary(const std::string& id) const { return dir_ + "/" + id + ".json"; }
+  std::string Log(const std::string& name) const { return dir_ + "/" + name + ".log"; }
+
+  absl::StatusOr<v1::LearnerStatusResponse> Status() {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    v1::LearnerStatusResponse s;
+    grpc::Status st = stub_->GetStatus(&context, {}, &s);
+    if (!st.ok()) return FromGrpcStatus(st);
+    return s;
+  }
+  // Polls the learner's status until `pred` holds (or the timeout).
+  bool WaitFor(const std::function<bool(const v1::LearnerStatusResponse&)>& pred,
+               absl::Duration timeout) {
+    const absl::Time end = absl::Now() + timeout;
+    while (absl::Now() < end) {
+      auto s = Status();
+      if (s.ok() && pred(*s)) return true;
+      absl::SleepFor(absl::Milliseconds(200));
+    }
+    return false;
+  }
+
+  ChildProcess env_, learner_;
+  std::string dir_;
+  int env_port_ = 0, learner_port_ = 0;
+  std::unique_ptr<v1::LearnerService::Stub> stub_;
+};
+
+int64_t SummaryField(const std::string& path, const std::string& key) {
+  const std::string text = ReadFileOrEmpty(path);
+  const size_t at = text.find("\"" + key + "\":");
+  return at == std::string::npos ? -1 : std::atoll(text.c_str() + at + key.size() + 3);
+}
+
+TEST(Cluster, TrainsBeatsRandomAndCountsAgreeAcrossRoles) {
+  Cluster c;
+  ASSERT_TRUE(c.StartEnv()) << ReadFileOrEmpty(c.Log("env"));
+  ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
+  ChildProcess a1, a2;
+  ASSERT_TRUE(a1.Start(c.ActorArgs("actor-1", 900, false), c.Log("actor-1")));
+  ASSERT_TRUE(a2.Start(c.ActorArgs("actor-2", 900, false), c.Log("actor-2")));
+  for (ChildProcess* a : {&a1, &a2}) {
+    const int status = a->Wait(absl::Seconds(240));
+    ASSERT_NE(status, -1) << "actor did not finish\n" << ReadFileOrEmpty(c.Log("learner"));
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  auto s = c.Status();
+  ASSERT_TRUE(s.ok()) << s.status();
+  // Every episode and step an actor submitted was received and stored, once.
+  const int64_t steps = SummaryField(c.Summary("actor-1"), "steps") +
+                        SummaryField(c.Summary("actor-2"), "steps");
+  EXPECT_EQ(s->episodes_received(), 1800u);
+  EXPECT_EQ(static_cast<int64_t>(s->steps_received()), steps);
+  EXPECT_EQ(static_cast<int64_t>(s->replay_size()), std::min<int64_t>(steps, 10000));
+  for (const auto& a : s->actors()) {
+    EXPECT_EQ(static_cast<int64_t>(a.episodes()), SummaryField(c.Summary(a.actor_id()), "episodes"));
+    EXPECT_EQ(static_cast<int64_t>(a.steps()), SummaryField(c.Summary(a.actor_id()), "steps"));
+  }
+  // The reference's ratio: one update per stored transition from the threshold on.
+  EXPECT_TRUE(c.WaitFor([&](const auto& st) {
+    return static_cast<int64_t>(st.updates()) == steps - 200 + 1;
+  }, absl::Seconds(60)));
+  // Greedy evaluation through an eval actor: 200 episodes, no exploration. A random policy
+  // scores 0.156 on Platform; require 0.3 (the in-process smoke run's bar).
+  ChildProcess eval;
+  ASSERT_TRUE(eval.Start(c.ActorArgs("eval", 200, true), c.Log("eval")));
+  ASSERT_NE(eval.Wait(absl::Seconds(120)), -1);
+  s = c.Status();
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->eval_episodes(), 200u);
+  EXPECT_GT(s->eval_return(), 0.3) << "greedy return over the last 100 evaluation episodes";
+  EXPECT_EQ(s->episodes_received(), 1800u) << "evaluation episodes are never stored";
+}
+
+TEST(Cluster, RecoversFromActorKillEnvServerRestartAndLearnerResume) {
+  Cluster c;
+  ASSERT_TRUE(c.StartEnv());
+  ASSERT_TRUE(c.StartLearner());
+  ChildProcess actor;
+  ASSERT_TRUE(actor.Start(c.ActorArgs("actor", 0, false), c.Log("actor")));
+  ASSERT_TRUE(c.WaitFor([](const auto& s) { return s.updates() > 300; }, absl::Seconds(60)))
+      << ReadFileOrEmpty(c.Log("actor"));
+
+  // SIGKILL the actor and start it again: it reconnects and training goes on.
+  actor.Signal(SIGKILL);
+  actor.Wait(absl::Seconds(10));
+  uint64_t episodes = c.Status()->episodes_received();
+  ASSERT_TRUE(actor.Start(c.ActorArgs("actor", 0, false), c.Log("actor")));
+  EXPECT_TRUE(c.WaitFor([&](const auto& s) { return s.episodes_received() > episodes + 50; },
+                        absl::Seconds(60)));
+
+  // Kill the env server and bring it back on the same port: the actor reconnects.
+  const int env_port = c.env_port_;
+  c.env_.Signal(SIGKILL);
+  c.env_.Wait(absl::Seconds(10));
+  absl::SleepFor(absl::Seconds(1));
+  episodes = c.Status()->episodes_received();
+  ASSERT_TRUE(c.StartEnv(env_port)) << ReadFileOrEmpty(c.Log("env"));
+  EXPECT_TRUE(c.WaitFor([&](const auto& s) { return s.episodes_received() > episodes + 50; },
+                        absl::Seconds(60)))
+      << ReadFileOrEmpty(c.Log("actor"));
+
+  // Stop the learner (SIGTERM: final checkpoint), restart it with --resume on the same port:
+  // it continues from the checkpoint's update count and the actor reconnects to it.
+  const uint64_t updates_before = c.Status()->updates();
+  const int learner_port = c.learner_port_;
+  ASSERT_TRUE(c.learner_.Signal(SIGTERM));
+  const int status = c.learner_.Wait(absl::Seconds(30));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFileOrEmpty(c.Log("learner"));
+  ASSERT_TRUE(c.StartLearner(learner_port, /*resume=*/true)) << ReadFileOrEmpty(c.Log("learner"));
+  auto resumed = c.Status();
+  ASSERT_TRUE(resumed.ok());
+  EXPECT_GE(resumed->updates(), updates_before);
+  EXPECT_GE(resumed->episodes_received(), episodes) << "the episode count (ε) is restored";
+  EXPECT_TRUE(c.WaitFor([&](const auto& s) {
+    return s.updates() > updates_before + 100 && s.actors_size() == 1;
+  }, absl::Seconds(90))) << ReadFileOrEmpty(c.Log("actor"));
+  actor.Signal(SIGTERM);
+  EXPECT_NE(actor.Wait(absl::Seconds(20)), -1);
+  c.learner_.Signal(SIGTERM);
+  c.learner_.Wait(absl::Seconds(30));
+}
+
+}  // namespace
+}  // namespace mpdqn::testing
