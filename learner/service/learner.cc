@@ -42,6 +42,7 @@ Learner::Learner(const LearnerConfig& config, torch::Device device)
   MPDQN_CHECK_OK(config.Validate());
   absl::MutexLock lock(&core_mu_);
   Publish();
+  RefreshFigures();
 }
 
 Learner::~Learner() { Stop(); }
@@ -58,9 +59,15 @@ void Learner::Stop() {
   if (update_thread_.joinable()) update_thread_.join();
 }
 
-int64_t Learner::updates() {
-  absl::MutexLock lock(&core_mu_);
-  return core_->updates();
+int64_t Learner::updates() { return figures_.updates.load(); }
+
+void Learner::RefreshFigures() {
+  figures_.updates = core_->updates();
+  figures_.replay_size = core_->replay().size();
+  figures_.replay_bytes = core_->replay().bytes();
+  figures_.samples_per_insert = core_->samples_per_insert();
+  figures_.q_loss = core_->last_update().q_loss;
+  figures_.actor_objective = core_->last_update().actor_objective;
 }
 
 void Learner::Publish() {
@@ -82,6 +89,7 @@ void Learner::UpdateLoop() {
     if (stopping_) return;
     core_->Update();
     updates_rate_.Add(1);
+    RefreshFigures();
     if (++since_publish >= config_.publish_every) {
       since_publish = 0;
       Publish();
@@ -93,6 +101,9 @@ void Learner::UpdateLoop() {
       if (!path.ok()) spdlog::error("periodic checkpoint failed: {}", path.status().ToString());
       core_mu_.Lock();
     }
+    // Let waiting submissions in between updates.
+    core_mu_.Unlock();
+    core_mu_.Lock();
   }
 }
 
@@ -129,6 +140,7 @@ absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData&
     }
     if (stopping_) return absl::UnavailableError("learner is shutting down");
     RETURN_IF_ERROR(core_->InsertEpisode(episode));
+    RefreshFigures();
     ++global_episodes_;
     episodes_rate_.Add(1);
     steps_rate_.Add(episode.length());
@@ -185,17 +197,14 @@ void Learner::FillStatus(v1::LearnerStatusResponse* out) {
     version = policy_->version;
   }
   out->set_policy_version(version);
-  {
-    absl::MutexLock lock(&core_mu_);
-    out->set_updates(core_->updates());
-    out->set_replay_size(core_->replay().size());
-    out->set_replay_bytes(core_->replay().bytes());
-    out->set_samples_per_insert(core_->samples_per_insert());
-    out->set_samples_per_insert_target(config_.core.updates_per_transition *
-                                       config_.core.agent.batch_size);
-    out->set_q_loss(core_->last_update().q_loss);
-    out->set_actor_objective(core_->last_update().actor_objective);
-  }
+  out->set_updates(figures_.updates.load());
+  out->set_replay_size(figures_.replay_size.load());
+  out->set_replay_bytes(figures_.replay_bytes.load());
+  out->set_samples_per_insert(figures_.samples_per_insert.load());
+  out->set_samples_per_insert_target(config_.core.updates_per_transition *
+                                     config_.core.agent.batch_size);
+  out->set_q_loss(figures_.q_loss.load());
+  out->set_actor_objective(figures_.actor_objective.load());
   out->set_updates_per_second(updates_rate_.PerSecond());
   out->set_episodes_per_second(episodes_rate_.PerSecond());
   out->set_steps_per_second(steps_rate_.PerSecond());
@@ -295,6 +304,7 @@ absl::Status Learner::Resume() {
   absl::MutexLock lock(&core_mu_);
   RETURN_IF_ERROR(core_->agent().Load(newest.string()));
   core_->RestartRateLimit();
+  RefreshFigures();
   std::ifstream meta(newest.string() + ".meta");
   std::string key;
   uint64_t episodes = 0;

@@ -70,6 +70,8 @@ class Learner {
  private:
   void UpdateLoop();
   void Publish() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
+  // Copies the figures GetStatus reports, so status calls never wait for an update.
+  void RefreshFigures() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
 
   const LearnerConfig config_;
   const torch::Device device_;
@@ -84,6 +86,10 @@ class Learner {
   std::shared_ptr<const PolicySnapshot> policy_ ABSL_GUARDED_BY(policy_mu_);
 
   std::atomic<uint64_t> global_episodes_{0};
+  struct Figures {
+    std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};
+    std::atomic<double> samples_per_insert{0}, q_loss{0}, actor_objective{0};
+  } figures_;
   RateMeter updates_rate_, episodes_rate_, steps_rate_;
 
   struct ActorInfo {

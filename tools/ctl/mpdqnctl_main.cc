@@ -2,7 +2,9 @@
 //   mpdqnctl status --target 127.0.0.1:50061 [--json]
 //   mpdqnctl watch --target 127.0.0.1:50061 [--interval_s 2]
 //   mpdqnctl checkpoint --target 127.0.0.1:50061
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -20,6 +22,7 @@ ABSL_FLAG(std::string, auth_token, "", "Bearer token, if the server needs one.")
 ABSL_FLAG(bool, json, false, "Print the raw status as JSON.");
 ABSL_FLAG(double, interval_s, 2.0, "Refresh period of `watch`.");
 ABSL_FLAG(double, deadline_s, 5.0, "Deadline of each call.");
+ABSL_FLAG(int, calls, 1000, "`latency`: number of GetStatus calls.");
 
 namespace mpdqn {
 namespace {
@@ -114,6 +117,29 @@ int Main(const std::string& command) {
       absl::SleepFor(absl::Seconds(absl::GetFlag(FLAGS_interval_s)));
     }
   }
+  if (command == "latency") {
+    // GetStatus round-trip latency over one channel: p50, p99, max.
+    std::vector<double> ms;
+    auto stub = v1::LearnerService::NewStub(*ch);
+    for (int i = 0; i < absl::GetFlag(FLAGS_calls); ++i) {
+      grpc::ClientContext context;
+      PrepareContext(&context, channel, absl::Seconds(absl::GetFlag(FLAGS_deadline_s)));
+      v1::LearnerStatusResponse s;
+      const absl::Time t0 = absl::Now();
+      grpc::Status st = stub->GetStatus(&context, {}, &s);
+      if (!st.ok()) {
+        std::fprintf(stderr, "mpdqnctl: %s\n", st.error_message().c_str());
+        return 1;
+      }
+      ms.push_back(absl::ToDoubleMilliseconds(absl::Now() - t0));
+      absl::SleepFor(absl::Milliseconds(10));
+    }
+    std::sort(ms.begin(), ms.end());
+    auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<size_t>(q * ms.size()))]; };
+    std::printf("GetStatus latency over %zu calls: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
+                ms.size(), at(0.5), at(0.99), ms.back());
+    return 0;
+  }
   if (command == "checkpoint") {
     grpc::ClientContext context;
     PrepareContext(&context, channel, absl::Seconds(60));
@@ -127,7 +153,7 @@ int Main(const std::string& command) {
                 static_cast<long long>(r.updates()));
     return 0;
   }
-  std::fprintf(stderr, "mpdqnctl: unknown command '%s' (status, watch, checkpoint)\n",
+  std::fprintf(stderr, "mpdqnctl: unknown command '%s' (status, watch, checkpoint, latency)\n",
                command.c_str());
   return 2;
 }
@@ -137,7 +163,7 @@ int Main(const std::string& command) {
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
-      "mpdqnctl status|watch|checkpoint --target host:port [--json] [--auth_token T]");
+      "mpdqnctl status|watch|checkpoint|latency --target host:port [--json] [--auth_token T]");
   std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
   if (rest.size() != 2) {
     std::fprintf(stderr, "usage: mpdqnctl status|watch|checkpoint --target host:port\n");
