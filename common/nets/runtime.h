@@ -5,8 +5,18 @@
 // once, first thing in main.
 #pragma once
 
+#include <string>
+
+#include <torch/types.h>
+
+#include "absl/status/statusor.h"
+
 namespace mpdqn::nets {
 
 void ConfigureTorchRuntime(int threads);
+
+// "auto" (CUDA when this LibTorch has it and a GPU is visible, else CPU), "cpu" or "cuda"
+// (FailedPrecondition without CUDA support).
+absl::StatusOr<torch::Device> ParseDevice(const std::string& name);
 
 }  // namespace mpdqn::nets

@@ -4,8 +4,6 @@
 //       --checkpoint_dir runs/x/checkpoints [--resume]
 #include <fstream>
 
-#include <torch/cuda.h>
-
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
@@ -42,20 +40,6 @@ ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 namespace mpdqn {
 namespace {
 
-absl::StatusOr<torch::Device> PickDevice(const std::string& name) {
-  const bool cuda = torch::cuda::is_available();
-  if (name == "cpu") return torch::Device(torch::kCPU);
-  if (name == "cuda") {
-    if (!cuda) {
-      return absl::FailedPreconditionError(
-          "--device=cuda, but this LibTorch build has no CUDA support or no GPU is visible");
-    }
-    return torch::Device(torch::kCUDA);
-  }
-  if (name == "auto") return cuda ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
-  return absl::InvalidArgumentError("--device must be auto, cpu or cuda");
-}
-
 absl::Status Run() {
   OptionMap options;
   if (absl::GetFlag(FLAGS_config).empty()) return absl::InvalidArgumentError("--config is required");
@@ -64,7 +48,7 @@ absl::Status Run() {
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
   ASSIGN_OR_RETURN(learner::TrainerConfig trainer, learner::TrainerConfigFrom(options));
   torch::manual_seed(trainer.seed);
-  ASSIGN_OR_RETURN(torch::Device device, PickDevice(absl::GetFlag(FLAGS_device)));
+  ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
 
   learner::LearnerConfig config;
   config.core = trainer.core;

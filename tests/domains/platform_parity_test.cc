@@ -101,14 +101,7 @@ TEST_P(PlatformParity, ReproducesEveryRecordExactly) {
       }
       ++steps_checked;
     } else if (kind == "end") {
-      std::vector<std::string> want;
-      for (const Value& v : Field(rec, "end_reasons").list_value().values())
-        want.push_back(v.string_value());
-      EXPECT_EQ(end_reasons, want) << where;
-      const std::vector<double> want_returns = Nums(rec, "returns");
-      ExpectSame("returns", want_returns, returns.data(), returns.size(), &errors);
-      EXPECT_EQ(steps_checked, Num(rec, "actions")) << where;
-      EXPECT_EQ(static_cast<int>(end_reasons.size()), Num(rec, "episodes")) << where;
+      CheckEndRecord(rec, end_reasons, returns, steps_checked, where);
       for (const auto& e : errors) ADD_FAILURE() << where << ": " << e;
       continue;
     }
@@ -128,11 +121,7 @@ TEST_P(PlatformParity, ReproducesEveryRecordExactly) {
 
 INSTANTIATE_TEST_SUITE_P(AllFiles, PlatformParity, ::testing::ValuesIn(PlatformFiles()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param.substr(info.param.rfind('/') + 1);
-                           name = name.substr(0, name.find('.'));
-                           for (char& c : name)
-                             if (!isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
+                           return GoldenTestName(info.param);
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(PlatformParity);
 

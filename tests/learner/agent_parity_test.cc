@@ -19,6 +19,7 @@
 #include "absl/strings/str_cat.h"
 #include "learner/agents/agent.h"
 #include "tests/testing/golden.h"
+#include "tests/learner/jacobian.h"
 
 namespace mpdqn::testing {
 namespace {
@@ -188,17 +189,6 @@ Batch BatchFrom(const Struct& replay, const std::vector<int64_t>& idx, bool padd
   return b;
 }
 
-// ∂Q(s, x)_k / ∂x → [N, K, P].
-torch::Tensor Jacobian(nets::QNetwork& q, const torch::Tensor& s, const torch::Tensor& x0) {
-  torch::Tensor x = x0.clone().set_requires_grad(true);
-  const torch::Tensor values = q.forward(s, x);
-  std::vector<torch::Tensor> rows;
-  for (int64_t k = 0; k < values.size(1); ++k) {
-    rows.push_back(torch::autograd::grad({values.select(1, k).sum()}, {x}, {}, true)[0]);
-  }
-  return torch::stack(rows, 1);
-}
-
 std::vector<std::string> CaseFiles() {
   std::vector<std::string> out;
   for (const auto& f : ListFiles(GoldenDir() + "/agents", ".json")) {
@@ -327,11 +317,7 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
 
 INSTANTIATE_TEST_SUITE_P(AllCases, AgentParity, ::testing::ValuesIn(CaseFiles()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param.substr(info.param.rfind('/') + 1);
-                           name = name.substr(0, name.find('.'));
-                           for (char& c : name)
-                             if (!isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
+                           return GoldenTestName(info.param);
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(AgentParity);
 

@@ -9,9 +9,12 @@
 #include "common/nets/flat_parameters.h"
 #include "common/nets/policy.h"
 #include "learner/agents/agent.h"
+#include "tests/learner/jacobian.h"
 
 namespace mpdqn::nets {
 namespace {
+
+using testing::Jacobian;
 
 struct Shape {
   const char* name;
@@ -19,17 +22,6 @@ struct Shape {
   std::vector<int64_t> param_sizes;
 };
 const Shape kShapes[] = {{"platform", 9, {1, 1, 1}}, {"goal", 17, {2, 1, 1}}, {"hfo", 59, {2, 1, 2}}};
-
-// J[i, k, j] = ∂Q(s_i, x_i)_k / ∂x_ij.
-torch::Tensor Jacobian(QNetwork& q, const torch::Tensor& s, const torch::Tensor& x0) {
-  torch::Tensor x = x0.clone().set_requires_grad(true);
-  const torch::Tensor values = q.forward(s, x);
-  std::vector<torch::Tensor> rows;
-  for (int64_t k = 0; k < values.size(1); ++k) {
-    rows.push_back(torch::autograd::grad({values.select(1, k).sum()}, {x}, {}, true)[0]);
-  }
-  return torch::stack(rows, 1);
-}
 
 TEST(QNetwork, OffBlockGradientsAreExactlyZeroForMultiPassAndSplitOnly) {
   torch::manual_seed(3);

@@ -159,6 +159,29 @@ std::vector<std::string> CheckingRandomSource::TakeErrors() {
   return out;
 }
 
+std::string GoldenTestName(const std::string& path) {
+  std::string name = path.substr(path.rfind('/') + 1);
+  name = name.substr(0, name.find('.'));
+  for (char& ch : name) {
+    if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  }
+  return name;
+}
+
+void CheckEndRecord(const Struct& record, const std::vector<std::string>& end_reasons,
+                    const std::vector<double>& returns, int actions, const std::string& where) {
+  std::vector<std::string> want;
+  for (const Value& v : Field(record, "end_reasons").list_value().values()) {
+    want.push_back(v.string_value());
+  }
+  EXPECT_EQ(end_reasons, want) << where;
+  std::vector<std::string> errors;
+  ExpectSame("returns", Nums(record, "returns"), returns.data(), returns.size(), &errors);
+  for (const auto& e : errors) ADD_FAILURE() << where << ": " << e;
+  EXPECT_EQ(actions, Num(record, "actions")) << where;
+  EXPECT_EQ(static_cast<int>(end_reasons.size()), Num(record, "episodes")) << where;
+}
+
 void ExpectSame(const std::string& what, const std::vector<double>& want, const double* got,
                 size_t n, std::vector<std::string>* errors) {
   if (want.size() != n) {

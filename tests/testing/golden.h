@@ -64,6 +64,14 @@ class CheckingRandomSource final : public RandomSource {
   std::vector<std::string> errors_;
 };
 
+// A test name from a golden file's path: its base name without extensions, [A-Za-z0-9_].
+std::string GoldenTestName(const std::string& path);
+
+// The "end" record of a domain trajectory file: end reasons, undiscounted returns, action
+// and episode counts, against what the replay produced.
+void CheckEndRecord(const Struct& record, const std::vector<std::string>& end_reasons,
+                    const std::vector<double>& returns, int actions, const std::string& where);
+
 // Field-by-field equality with a readable diff ("name[i]: got x want y"), exact ==.
 void ExpectSame(const std::string& what, const std::vector<double>& want, const double* got,
                 size_t n, std::vector<std::string>* errors);

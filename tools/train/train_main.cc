@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <fstream>
 
-#include <torch/cuda.h>
-
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
@@ -32,20 +30,6 @@ ABSL_FLAG(double, progress_every_s, 5.0, "Seconds between progress lines.");
 namespace mpdqn {
 namespace {
 
-absl::StatusOr<torch::Device> PickDevice(const std::string& name) {
-  if (name == "cpu") return torch::Device(torch::kCPU);
-  const bool cuda = torch::cuda::is_available();
-  if (name == "cuda") {
-    if (!cuda) {
-      return absl::FailedPreconditionError(
-          "--device=cuda, but this LibTorch build has no CUDA support or no GPU is visible");
-    }
-    return torch::Device(torch::kCUDA);
-  }
-  if (name == "auto") return cuda ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
-  return absl::InvalidArgumentError("--device must be auto, cpu or cuda");
-}
-
 std::string EvalJson(const char* kind, const learner::TrainProgress& p,
                      const actor::EvaluationResult& e) {
   return absl::StrFormat(
@@ -69,7 +53,7 @@ absl::Status Run() {
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
   ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
   torch::manual_seed(config.seed);
-  ASSIGN_OR_RETURN(torch::Device device, PickDevice(absl::GetFlag(FLAGS_device)));
+  ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
   ASSIGN_OR_RETURN(auto trainer, learner::Trainer::Create(config, device));
   if (!absl::GetFlag(FLAGS_load).empty()) {
     RETURN_IF_ERROR(trainer->core().agent().Load(absl::GetFlag(FLAGS_load)));
