@@ -43,7 +43,7 @@ status() {
 case $cmd in
   up)
     run_dir=${run_dir:-runs/cluster-$(date +%Y%m%d-%H%M%S)}
-    mkdir -p "$run_dir"/{logs,checkpoints}
+    mkdir -p "$run_dir"/{logs,checkpoints} runs
     ln -sfn "$(cd "$run_dir" && pwd)" runs/cluster-latest
     targets=()
     for i in $(seq "$env_servers"); do
