@@ -6,6 +6,7 @@
 //   mpdqn-actor --config deploy/configs/platform_mpdqn.conf --learner 127.0.0.1:50061 \
 //       --env_servers 127.0.0.1:50051 --num_envs 8 --seed 11 [--eval]
 #include <atomic>
+#include <deque>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -26,6 +27,8 @@
 #include "common/signals.h"
 #include "common/status.h"
 #include "common/wire/episode_wire.h"
+#include "common/rate_meter.h"
+#include "mpdqn/v1/actor_service.grpc.pb.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 #include "spdlog/spdlog.h"
 
@@ -43,6 +46,8 @@ ABSL_FLAG(int, eval_round, 100, "Evaluation actor: episodes per round (then --ev
 ABSL_FLAG(double, eval_pause_s, 5.0, "Evaluation actor: pause between rounds (spares the CPU).");
 ABSL_FLAG(int64_t, max_episodes, 0, "Stop after this many episodes (0 = run until signalled).");
 ABSL_FLAG(std::string, summary_file, "", "On exit, write a JSON summary (episodes, steps, ...).");
+ABSL_FLAG(int, status_port, -1, "Serve ActorService.GetStatus on this loopback port (0 = any, -1 = off).");
+ABSL_FLAG(std::string, status_port_file, "", "Write the status port here once serving.");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
 namespace mpdqn {
@@ -197,6 +202,43 @@ class EpisodeSink {
   uint64_t sequence_ = 0, rejected_ = 0;
 };
 
+// Figures this actor reports through ActorService.GetStatus.
+struct ActorFigures {
+  absl::Mutex mu;
+  v1::ActorStatusResponse status ABSL_GUARDED_BY(mu);
+  std::deque<std::pair<double, bool>> recent ABSL_GUARDED_BY(mu);
+  RateMeter steps;
+  const absl::Time start = absl::Now();
+};
+
+class ActorStatusService final : public v1::ActorService::Service {
+ public:
+  ActorStatusService(ActorFigures* figures, std::string token)
+      : figures_(figures), token_(std::move(token)) {}
+  grpc::Status GetStatus(grpc::ServerContext* context, const v1::ActorStatusRequest*,
+                         v1::ActorStatusResponse* out) override {
+    if (grpc::Status s = CheckAuth(*context, token_); !s.ok()) return s;
+    absl::MutexLock lock(&figures_->mu);
+    *out = figures_->status;
+    out->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - figures_->start));
+    out->set_steps_per_second(figures_->steps.PerSecond());
+    double r = 0, g = 0;
+    for (const auto& [ret, goal] : figures_->recent) {
+      r += ret;
+      g += goal;
+    }
+    if (!figures_->recent.empty()) {
+      out->set_recent_return(r / figures_->recent.size());
+      out->set_recent_p_goal(g / figures_->recent.size());
+    }
+    return grpc::Status::OK;
+  }
+
+ private:
+  ActorFigures* figures_;
+  const std::string token_;
+};
+
 absl::Status Run() {
   OptionMap options;
   if (!absl::GetFlag(FLAGS_config).empty()) {
@@ -219,6 +261,27 @@ absl::Status Run() {
   if (env_servers.empty()) return absl::InvalidArgumentError("--env_servers is empty");
 
   nets::ConfigureTorchRuntime(1);
+  ActorFigures figures;
+  {
+    absl::MutexLock lock(&figures.mu);
+    figures.status.set_actor_id(actor_id);
+    figures.status.set_evaluation(eval);
+    figures.status.set_num_envs(absl::GetFlag(FLAGS_num_envs));
+  }
+  ActorStatusService status_service(&figures, token);
+  std::unique_ptr<grpc::Server> status_server;
+  if (absl::GetFlag(FLAGS_status_port) >= 0) {
+    ServerConfig sc;
+    sc.port = absl::GetFlag(FLAGS_status_port);
+    sc.auth_token = token;
+    ASSIGN_OR_RETURN(StartedServer started, StartServer(sc, {&status_service}));
+    status_server = std::move(started.server);
+    if (!absl::GetFlag(FLAGS_status_port_file).empty()) {
+      const std::string path = absl::GetFlag(FLAGS_status_port_file);
+      std::ofstream(path + ".tmp") << started.port << "\n";
+      std::rename((path + ".tmp").c_str(), path.c_str());
+    }
+  }
   ChannelConfig learner_channel{absl::GetFlag(FLAGS_learner), token};
   LatestPolicy latest;
   std::thread watcher(WatchPolicy, learner_channel, &latest, actor_id);
@@ -278,6 +341,11 @@ absl::Status Run() {
     backoff.Reset();
     spdlog::info("{}: session with {} envs on {} ({})", actor_id, num_envs, target,
                  (*env)->spec().id());
+    {
+      absl::MutexLock lock(&figures.mu);
+      figures.status.set_sessions_opened(sessions);
+      figures.status.set_env_server(target);
+    }
     actor::PolicyActor acting(policy, (*env)->opened(), exploration, seed + sessions);
     // An evaluation with a fixed number of episodes takes environment i's first m_i episodes
     // (Σ m_i = max_episodes), so short episodes are not over-counted.
@@ -297,6 +365,10 @@ absl::Status Run() {
       acting.Act(eval ? -1.0 : epsilon, &request);
       if (absl::Status s = (*env)->Step(request, &response); !s.ok()) {
         dropped += num_envs;
+        {
+          absl::MutexLock lock(&figures.mu);
+          figures.status.set_episodes_dropped(dropped);
+        }
         spdlog::warn("env server {} failed ({}); {} episodes in flight dropped ({} so far)", target,
                      s.ToString(), num_envs, dropped);
         break;
@@ -305,6 +377,7 @@ absl::Status Run() {
       summaries.clear();
       acting.Observe(response, &finished, &summaries);
       for (size_t i = 0; i < finished.size(); ++i) {
+        if (max_episodes > 0 && episodes >= max_episodes) break;  // exactly max_episodes
         int64_t& left = quota[summaries[i].first];
         if (left == 0) continue;
         if (left > 0) --left;
@@ -317,6 +390,17 @@ absl::Status Run() {
         steps += finished[i].length();
         return_sum += summaries[i].second.episode_return;
         goals += summaries[i].second.goal;
+        figures.steps.Add(finished[i].length());
+        {
+          absl::MutexLock lock(&figures.mu);
+          figures.status.set_episodes_submitted(episodes);
+          figures.status.set_steps_submitted(steps);
+          figures.status.set_episodes_rejected(sink.rejected());
+          figures.status.set_policy_version(applied_version);
+          figures.status.set_epsilon(eval ? 0.0 : epsilon);
+          figures.recent.emplace_back(summaries[i].second.episode_return, summaries[i].second.goal);
+          if (figures.recent.size() > 100) figures.recent.pop_front();
+        }
         if (eval && episodes % absl::GetFlag(FLAGS_eval_round) == 0) {
           for (double t = 0; t < absl::GetFlag(FLAGS_eval_pause_s) && !g_stop; t += 0.1) {
             absl::SleepFor(absl::Milliseconds(100));
@@ -337,6 +421,7 @@ absl::Status Run() {
   }
   g_stop = true;
   watcher.join();
+  if (status_server) status_server->Shutdown(std::chrono::system_clock::now());
   return absl::OkStatus();
 }
 

@@ -40,6 +40,12 @@ status() {
   "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$run_dir/learner.port")"
 }
 
+actor_status() {
+  for f in "$run_dir"/actor-*.status.port; do
+    [[ -s $f ]] && "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$f")" || true
+  done
+}
+
 case $cmd in
   up)
     run_dir=${run_dir:-runs/cluster-$(date +%Y%m%d-%H%M%S)}
@@ -63,7 +69,8 @@ case $cmd in
     for i in $(seq "$actors"); do
       "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
         --env_servers="$envs" --num_envs="$num_envs" --seed=$((i * 7919)) --actor_id="actor-$i" \
-        --summary_file="$run_dir/actor-$i.summary.json" >"$run_dir/logs/actor-$i.log" 2>&1 &
+        --summary_file="$run_dir/actor-$i.summary.json" --status_port=0 \
+        --status_port_file="$run_dir/actor-$i.status.port" >"$run_dir/logs/actor-$i.log" 2>&1 &
       echo $! >"$run_dir/actor-$i.pid"
     done
     "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
@@ -81,7 +88,7 @@ case $cmd in
       done
     fi
     ;;
-  status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status ;;
+  status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status; actor_status ;;
   logs) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; tail -n 5 "$run_dir"/logs/*.log ;;
   down)
     [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }

@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "common/grpc/grpc_util.h"
+#include "mpdqn/v1/actor_service.grpc.pb.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 #include "tests/testing/process.h"
 
@@ -58,7 +59,8 @@ class Cluster {
         "--learner=127.0.0.1:" + std::to_string(learner_port_),
         "--env_servers=127.0.0.1:" + std::to_string(env_port_), "--num_envs=4",
         "--actor_id=" + id, "--seed=" + std::to_string(std::hash<std::string>()(id) % 100000),
-        "--max_episodes=" + std::to_string(max_episodes), "--summary_file=" + Summary(id)};
+        "--max_episodes=" + std::to_string(max_episodes), "--summary_file=" + Summary(id),
+        "--status_port=0", "--status_port_file=" + dir_ + "/" + id + ".status.port"};
     if (eval) {
       argv.push_back("--eval");
       argv.push_back("--eval_pause_s=0");
@@ -153,9 +155,24 @@ TEST(Cluster, RecoversFromActorKillEnvServerRestartAndLearnerResume) {
   actor.Signal(SIGKILL);
   actor.Wait(absl::Seconds(10));
   uint64_t episodes = c.Status()->episodes_received();
+  std::remove((c.dir_ + "/actor.status.port").c_str());
   ASSERT_TRUE(actor.Start(c.ActorArgs("actor", 0, false), c.Log("actor")));
   EXPECT_TRUE(c.WaitFor([&](const auto& s) { return s.episodes_received() > episodes + 50; },
                         absl::Seconds(60)));
+
+  // The actor's own status agrees with the learner's view of it.
+  {
+    const int port = WaitForPortFile(c.dir_ + "/actor.status.port", absl::Seconds(20));
+    ASSERT_GT(port, 0);
+    auto stub = v1::ActorService::NewStub(
+        MakeChannel(ChannelConfig{"127.0.0.1:" + std::to_string(port)}).value());
+    grpc::ClientContext context;
+    v1::ActorStatusResponse a;
+    ASSERT_TRUE(stub->GetStatus(&context, {}, &a).ok());
+    EXPECT_EQ(a.actor_id(), "actor");
+    EXPECT_GT(a.episodes_submitted(), 0u);
+    EXPECT_EQ(a.sessions_opened(), 1u);
+  }
 
   // Kill the env server and bring it back on the same port: the actor reconnects.
   const int env_port = c.env_port_;

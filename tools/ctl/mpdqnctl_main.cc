@@ -14,6 +14,7 @@
 #include "common/grpc/grpc_util.h"
 #include "common/status.h"
 #include "google/protobuf/util/json_util.h"
+#include "mpdqn/v1/actor_service.grpc.pb.h"
 #include "mpdqn/v1/env_service.grpc.pb.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 
@@ -73,7 +74,19 @@ std::string EnvTable(const v1::EnvStatusResponse& s) {
   return t;
 }
 
-// Learner status, or env-server status when the target is an env server.
+std::string ActorTable(const v1::ActorStatusResponse& s) {
+  return absl::StrFormat(
+      "actor %s%s, up %.0f s, %d envs on %s\n"
+      "  submitted      %d episodes, %d steps (%.0f/s)\n"
+      "  dropped %d, rejected %d, sessions %d   policy version %d   ε %.4f\n"
+      "  recent         return(100) %.4f   P(goal) %.3f\n",
+      s.actor_id(), s.evaluation() ? " (eval)" : "", s.uptime_s(), s.num_envs(), s.env_server(),
+      s.episodes_submitted(), s.steps_submitted(), s.steps_per_second(), s.episodes_dropped(),
+      s.episodes_rejected(), s.sessions_opened(), s.policy_version(), s.epsilon(),
+      s.recent_return(), s.recent_p_goal());
+}
+
+// Learner status, or env-server / actor status when the target is one of those.
 absl::StatusOr<std::string> Status(const ChannelConfig& channel,
                                    const std::shared_ptr<grpc::Channel>& ch, bool json) {
   const absl::Duration deadline = absl::Seconds(absl::GetFlag(FLAGS_deadline_s));
@@ -85,11 +98,19 @@ absl::StatusOr<std::string> Status(const ChannelConfig& channel,
     if (st.ok()) return json ? Json(s) : LearnerTable(s);
     if (st.error_code() != grpc::StatusCode::UNIMPLEMENTED) return FromGrpcStatus(st);
   }
+  {
+    grpc::ClientContext context;
+    PrepareContext(&context, channel, deadline);
+    v1::EnvStatusResponse s;
+    grpc::Status st = v1::EnvService::NewStub(ch)->GetStatus(&context, {}, &s);
+    if (st.ok()) return json ? Json(s) : EnvTable(s);
+    if (st.error_code() != grpc::StatusCode::UNIMPLEMENTED) return FromGrpcStatus(st);
+  }
   grpc::ClientContext context;
   PrepareContext(&context, channel, deadline);
-  v1::EnvStatusResponse s;
-  RETURN_IF_ERROR(FromGrpcStatus(v1::EnvService::NewStub(ch)->GetStatus(&context, {}, &s)));
-  return json ? Json(s) : EnvTable(s);
+  v1::ActorStatusResponse s;
+  RETURN_IF_ERROR(FromGrpcStatus(v1::ActorService::NewStub(ch)->GetStatus(&context, {}, &s)));
+  return json ? Json(s) : ActorTable(s);
 }
 
 int Main(const std::string& command) {
