@@ -102,8 +102,10 @@ void Learner::UpdateLoop() {
       core_mu_.Lock();
     }
     // Let waiting submissions in between updates.
-    core_mu_.Unlock();
-    core_mu_.Lock();
+    if (waiting_submissions_.load() > 0) {
+      auto let_in = [this]() { return waiting_submissions_.load() == 0; };
+      core_mu_.AwaitWithTimeout(absl::Condition(&let_in), absl::Milliseconds(5));
+    }
   }
 }
 
@@ -129,7 +131,9 @@ absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData&
         rc.observation_size, ", ", rc.parameter_size, ", ", rc.score_size, ")"));
   }
   if (!evaluation) {
+    ++waiting_submissions_;
     absl::MutexLock lock(&core_mu_);
+    --waiting_submissions_;
     if (config_.max_update_backlog > 0) {
       auto caught_up = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
         return stopping_ || core_->UpdatesOwed() <= config_.max_update_backlog;

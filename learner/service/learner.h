@@ -86,6 +86,9 @@ class Learner {
   std::shared_ptr<const PolicySnapshot> policy_ ABSL_GUARDED_BY(policy_mu_);
 
   std::atomic<uint64_t> global_episodes_{0};
+  // Submissions waiting for core_mu_; the update loop steps aside for them between updates
+  // (a free-running loop would otherwise starve them).
+  std::atomic<int> waiting_submissions_{0};
   struct Figures {
     std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};
     std::atomic<double> samples_per_insert{0}, q_loss{0}, actor_objective{0};

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Same preset, seed and episode budget with mpdqn-train and with the local cluster (1 and 4
+# actors): final greedy return (1000 episodes, no exploration), wall time, updates/s and env
+# steps/s. Then throughput in free-running mode (updates as fast as possible, no rate limit).
+#   tools/experiments/equivalence.sh [--episodes 3000] [--config FILE]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+build=${MPDQN_BUILD_DIR:-build}
+episodes=3000 config=deploy/configs/platform_mpdqn.conf
+while (($#)); do
+  case $1 in
+    --episodes) episodes=$2; shift 2 ;;
+    --config) config=$2; shift 2 ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+out=runs/equivalence-$(date +%Y%m%d-%H%M%S)
+mkdir -p "$out"
+field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
+
+echo "== mpdqn-train, $episodes episodes"
+start=$SECONDS
+"$build/tools/train/mpdqn-train" --config "$config" --episodes "$episodes" --seed 1 \
+  --metrics "$out/train.jsonl" --progress_every_s 1000 2>/dev/null | tee "$out/train.txt"
+echo "wall $((SECONDS - start)) s"
+
+cluster() {  # cluster NAME ACTORS SET WAIT_EPISODES EVAL
+  local name=$1 actors=$2 set=$3 wait_episodes=$4 eval=$5
+  deploy/local_cluster.sh up --config "$config" --run_dir "$out/$name" --actors "$actors" \
+    --num_envs 8 --set "$set" >/dev/null
+  local learner="127.0.0.1:$(cat "$out/$name/learner.port")" json got start=$SECONDS
+  while true; do
+    sleep 2
+    json=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner")
+    got=$(field episodesReceived <<<"$json")
+    [[ -n $got ]] && ((got >= wait_episodes)) && break
+  done
+  local wall=$((SECONDS - start))
+  echo "$name: wall $wall s, episodes $got, steps $(field stepsReceived <<<"$json"), updates $(field updates <<<"$json"), uptime $(field uptimeS <<<"$json") s"
+  if [[ $eval == yes ]]; then
+    "$build/actor/mpdqn-actor" --config "$config" --learner "$learner" \
+      --env_servers "127.0.0.1:$(cat "$out/$name/env1.port")" --num_envs 50 --seed 777 --eval \
+      --actor_id final-eval --max_episodes 1000 --eval_round 1000 --eval_pause_s 0 \
+      --summary_file "$out/$name/final_eval.json" >/dev/null 2>&1
+    echo "$name: greedy evaluation $(cat "$out/$name/final_eval.json")"
+  fi
+  deploy/local_cluster.sh down --run_dir "$out/$name" >/dev/null
+}
+echo "== cluster, 1 actor"
+cluster cluster1 1 "seed=1" "$episodes" yes
+echo "== cluster, 4 actors"
+cluster cluster4 4 "seed=1" "$episodes" yes
+echo "== free-running throughput (30 s each)"
+"$build/tools/train/mpdqn-train" --config "$config" --episodes 100000000 --seed 1 \
+  --set free_running=true,eval_episodes=0 --progress_every_s 10 2>"$out/free_train.log" &
+pid=$!; sleep 31; kill $pid; wait $pid 2>/dev/null || true
+tail -1 "$out/free_train.log"
+cluster free4 4 "seed=1,free_running=true" 1000000000 no &
+cpid=$!; sleep 40
+json=$("$build/tools/ctl/mpdqnctl" status --json --target "127.0.0.1:$(cat "$out/free4/learner.port")")
+echo "free4: steps $(field stepsReceived <<<"$json") in $(field uptimeS <<<"$json") s, updates $(field updates <<<"$json")"
+deploy/local_cluster.sh down --run_dir "$out/free4" >/dev/null; kill $cpid 2>/dev/null || true
