@@ -25,8 +25,6 @@ class EnvSession {
 
   void Handle(const v1::SessionRequest& request, v1::SessionResponse* response);
 
-  bool is_open() const { return env_ != nullptr; }
-
  private:
   absl::Status Open(const v1::OpenSessionRequest& req, v1::OpenSessionResponse* out,
                     std::string* kind);

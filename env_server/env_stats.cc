@@ -23,12 +23,6 @@ void EnvServerStats::Error(const std::string& kind) {
   ++errors_[kind];
 }
 
-uint64_t EnvServerStats::errors(const std::string& kind) const {
-  absl::MutexLock lock(&mu_);
-  auto it = errors_.find(kind);
-  return it == errors_.end() ? 0 : it->second;
-}
-
 void EnvServerStats::Fill(v1::EnvStatusResponse* out) const {
   out->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - start_));
   out->set_active_sessions(active_sessions_.load());

@@ -18,7 +18,6 @@ class EnvServerStats {
   void SessionClosed(int num_envs);
   void StepsServed(uint64_t steps, uint64_t episodes_completed);
   void Error(const std::string& kind);
-  uint64_t errors(const std::string& kind) const;
   uint64_t steps_served() const { return steps_.total(); }
 
   void Fill(v1::EnvStatusResponse* out) const;

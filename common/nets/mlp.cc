@@ -77,16 +77,6 @@ void ParamActorImpl::SetPassthrough(const torch::Tensor& weight, const torch::Te
   passthrough_->bias.copy_(bias);
 }
 
-void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
-  torch::NoGradGuard no_grad;
-  auto t = target.parameters();
-  auto s = source.parameters();
-  MPDQN_CHECK(t.size() == s.size());
-  for (size_t i = 0; i < t.size(); ++i) {
-    t[i].copy_(s[i].mul(tau).add_(t[i].mul(1.0 - tau)));
-  }
-}
-
 void HardUpdate(torch::nn::Module& target, const torch::nn::Module& source) {
   torch::NoGradGuard no_grad;
   auto t = target.parameters();

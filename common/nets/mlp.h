@@ -70,9 +70,6 @@ class ParamActorImpl : public torch::nn::Module {
 };
 TORCH_MODULE(ParamActor);
 
-// θ_target ← τ·θ + (1 − τ)·θ_target for every parameter (frozen ones included), in
-// registration order; computed as fl(fl(τθ) + fl((1−τ)θ')) like the reference.
-void SoftUpdate(torch::nn::Module& target, const torch::nn::Module& source, double tau);
 // θ_target ← θ for every parameter.
 void HardUpdate(torch::nn::Module& target, const torch::nn::Module& source);
 

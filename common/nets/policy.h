@@ -56,7 +56,6 @@ class PolicyNetworksImpl : public torch::nn::Module {
   // P-DQN family.
   ParamActor& param_actor() { return param_actor_; }
   QNetwork& q() { return *q_; }
-  std::shared_ptr<QNetwork> q_ptr() { return q_; }
   // PA-DDPG.
   DdpgActor& ddpg_actor() { return ddpg_actor_; }
   DdpgCritic& critic() { return critic_; }

@@ -2,18 +2,9 @@
 
 #include <numeric>
 
-#include "absl/strings/str_cat.h"
 #include "common/status.h"
 
 namespace mpdqn::nets {
-
-absl::StatusOr<QHead> ParseQHead(const std::string& name) {
-  if (name == "single" || name == "pdqn") return QHead::kSinglePass;
-  if (name == "multi" || name == "mpdqn") return QHead::kMultiPass;
-  if (name == "split" || name == "spdqn") return QHead::kSplit;
-  return absl::InvalidArgumentError(
-      absl::StrCat("unknown Q head '", name, "' (single, multi, split)"));
-}
 
 const char* QHeadName(QHead head) {
   switch (head) {

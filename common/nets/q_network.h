@@ -12,13 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "absl/status/statusor.h"
 #include "common/nets/mlp.h"
 
 namespace mpdqn::nets {
 
 enum class QHead { kSinglePass, kMultiPass, kSplit };
-absl::StatusOr<QHead> ParseQHead(const std::string& name);  // "single", "multi", "split"
 const char* QHeadName(QHead head);
 
 struct QNetworkConfig {

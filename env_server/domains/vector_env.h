@@ -55,7 +55,6 @@ class VectorEnv {
                     std::string* error_kind = nullptr);
 
   uint64_t episodes_completed() const { return episodes_completed_; }
-  Domain& env(int i) { return *envs_[i]; }
 
  private:
   VectorEnv() = default;
