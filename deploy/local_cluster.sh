@@ -3,6 +3,10 @@
 # learner, on free ports, with logs, metrics and checkpoints under one run directory.
 #   deploy/local_cluster.sh up [--config FILE] [--env_servers E] [--actors A] [--num_envs N]
 #                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
+#   deploy/local_cluster.sh wait --episodes N [--poll_s 10] [--run_dir DIR]   progress until the
+#                              learner has received N training episodes
+#   deploy/local_cluster.sh eval --episodes N [--run_dir DIR]   greedy evaluation of the current
+#                              policy (no exploration); writes final_eval.json in the run dir
 #   deploy/local_cluster.sh status|logs|down [--run_dir DIR]
 # `up` returns once everything is serving and prints progress (mpdqnctl status) every 10 s
 # until --wait_updates updates (0 = return at once); `down` stops everything cleanly (SIGTERM:
@@ -13,6 +17,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${MPDQN_BUILD_DIR:-build}
 cmd=${1:-}; shift || true
 config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
+episodes=0 poll_s=10
 while (($#)); do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -22,6 +27,8 @@ while (($#)); do
     --run_dir) run_dir=$2; shift 2 ;;
     --wait_updates) wait_updates=$2; shift 2 ;;
     --set) set=$2; shift 2 ;;
+    --episodes) episodes=$2; shift 2 ;;
+    --poll_s) poll_s=$2; shift 2 ;;
     *) echo "local_cluster: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -39,6 +46,8 @@ wait_port() {  # wait_port FILE PID NAME
 status() {
   "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$run_dir/learner.port")"
 }
+
+field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
 
 actor_status() {
   for f in "$run_dir"/actor-*.status.port; do
@@ -88,6 +97,27 @@ case $cmd in
       done
     fi
     ;;
+  wait)
+    [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }
+    learner="127.0.0.1:$(cat "$run_dir/learner.port")" start=$SECONDS
+    while true; do
+      sleep "$poll_s"
+      json=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner")
+      got=$(field episodesReceived <<<"$json")
+      printf '[cluster] %4ds  episodes %s/%s  updates %s  training return(100) %s  eval return(100) %s  P(goal) %s\n' \
+        $((SECONDS - start)) "${got:-0}" "$episodes" "$(field updates <<<"$json")" \
+        "$(field recentReturn <<<"$json")" "$(field evalReturn <<<"$json")" "$(field evalPGoal <<<"$json")"
+      [[ -n $got ]] && ((got >= episodes)) && break
+    done
+    ;;
+  eval)
+    [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }
+    "$build/actor/mpdqn-actor" --config "$config" --learner "127.0.0.1:$(cat "$run_dir/learner.port")" \
+      --env_servers "127.0.0.1:$(cat "$run_dir/env1.port")" --num_envs 50 --seed 777 --eval \
+      --actor_id final-eval --max_episodes "${episodes:-1000}" --eval_round "${episodes:-1000}" \
+      --eval_pause_s 0 --summary_file "$run_dir/final_eval.json" >"$run_dir/logs/final-eval.log" 2>&1
+    cat "$run_dir/final_eval.json"
+    ;;
   status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status; actor_status ;;
   logs) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; tail -n 5 "$run_dir"/logs/*.log ;;
   down)
@@ -102,5 +132,5 @@ case $cmd in
     done
     echo "[cluster] down ($run_dir)"
     ;;
-  *) echo "usage: deploy/local_cluster.sh up|status|logs|down [options]" >&2; exit 2 ;;
+  *) echo "usage: deploy/local_cluster.sh up|wait|eval|status|logs|down [options]" >&2; exit 2 ;;
 esac

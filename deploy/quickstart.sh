@@ -22,23 +22,8 @@ done
 run_dir=${MPDQN_RUN_DIR:-runs/quickstart-$(date +%Y%m%d-%H%M%S)}
 trap 'deploy/local_cluster.sh down --run_dir "$run_dir" >/dev/null 2>&1 || true' EXIT
 deploy/local_cluster.sh up --config "$config" --run_dir "$run_dir" --actors 2 --num_envs 8
-learner="127.0.0.1:$(cat "$run_dir/learner.port")"
-field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
-start=$SECONDS
-while true; do
-  sleep 10
-  json=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner")
-  got=$(field episodesReceived <<<"$json")
-  printf '[quickstart] %4ds  episodes %s/%s  updates %s  training return(100) %s  eval return(100) %s  P(goal) %s\n' \
-    $((SECONDS - start)) "${got:-0}" "$episodes" "$(field updates <<<"$json")" \
-    "$(field recentReturn <<<"$json")" "$(field evalReturn <<<"$json")" "$(field evalPGoal <<<"$json")"
-  [[ -n $got ]] && ((got >= episodes)) && break
-done
-"$build/tools/ctl/mpdqnctl" status --target "$learner"
+deploy/local_cluster.sh wait --run_dir "$run_dir" --episodes "$episodes"
+deploy/local_cluster.sh status --run_dir "$run_dir"
 echo "[quickstart] final greedy evaluation: 1000 episodes, no exploration"
-"$build/actor/mpdqn-actor" --config "$config" --learner "$learner" \
-  --env_servers "127.0.0.1:$(cat "$run_dir/env1.port")" --num_envs 50 --seed 777 --eval \
-  --actor_id final-eval --max_episodes 1000 --eval_round 1000 --eval_pause_s 0 \
-  --summary_file "$run_dir/final_eval.json" >"$run_dir/logs/final-eval.log" 2>&1
-echo "[quickstart] $(cat "$run_dir/final_eval.json")"
+echo "[quickstart] $(deploy/local_cluster.sh eval --run_dir "$run_dir" --config "$config" --episodes 1000)"
 echo "[quickstart] run directory: $run_dir (logs/, checkpoints/, learner_metrics.jsonl)"

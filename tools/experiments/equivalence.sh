@@ -28,21 +28,13 @@ cluster() {  # cluster NAME ACTORS SET WAIT_EPISODES EVAL
   local name=$1 actors=$2 set=$3 wait_episodes=$4 eval=$5
   deploy/local_cluster.sh up --config "$config" --run_dir "$out/$name" --actors "$actors" \
     --num_envs 8 --set "$set" >/dev/null
-  local learner="127.0.0.1:$(cat "$out/$name/learner.port")" json got start=$SECONDS
-  while true; do
-    sleep 2
-    json=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner")
-    got=$(field episodesReceived <<<"$json")
-    [[ -n $got ]] && ((got >= wait_episodes)) && break
-  done
-  local wall=$((SECONDS - start))
-  echo "$name: wall $wall s, episodes $got, steps $(field stepsReceived <<<"$json"), updates $(field updates <<<"$json"), uptime $(field uptimeS <<<"$json") s"
+  local start=$SECONDS
+  deploy/local_cluster.sh wait --run_dir "$out/$name" --episodes "$wait_episodes" --poll_s 2 >/dev/null
+  local json
+  json=$("$build/tools/ctl/mpdqnctl" status --json --target "127.0.0.1:$(cat "$out/$name/learner.port")")
+  echo "$name: wall $((SECONDS - start)) s, episodes $(field episodesReceived <<<"$json"), steps $(field stepsReceived <<<"$json"), updates $(field updates <<<"$json"), uptime $(field uptimeS <<<"$json") s"
   if [[ $eval == yes ]]; then
-    "$build/actor/mpdqn-actor" --config "$config" --learner "$learner" \
-      --env_servers "127.0.0.1:$(cat "$out/$name/env1.port")" --num_envs 50 --seed 777 --eval \
-      --actor_id final-eval --max_episodes 1000 --eval_round 1000 --eval_pause_s 0 \
-      --summary_file "$out/$name/final_eval.json" >/dev/null 2>&1
-    echo "$name: greedy evaluation $(cat "$out/$name/final_eval.json")"
+    echo "$name: greedy evaluation $(deploy/local_cluster.sh eval --run_dir "$out/$name" --config "$config" --episodes 1000)"
   fi
   deploy/local_cluster.sh down --run_dir "$out/$name" >/dev/null
 }
