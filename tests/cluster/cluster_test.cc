@@ -107,8 +107,8 @@ TEST(Cluster, TrainsBeatsRandomAndCountsAgreeAcrossRoles) {
   ASSERT_TRUE(c.StartEnv()) << ReadFileOrEmpty(c.Log("env"));
   ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
   ChildProcess a1, a2;
-  ASSERT_TRUE(a1.Start(c.ActorArgs("actor-1", 900, false), c.Log("actor-1")));
-  ASSERT_TRUE(a2.Start(c.ActorArgs("actor-2", 900, false), c.Log("actor-2")));
+  ASSERT_TRUE(a1.Start(c.ActorArgs("actor-1", 1500, false), c.Log("actor-1")));
+  ASSERT_TRUE(a2.Start(c.ActorArgs("actor-2", 1500, false), c.Log("actor-2")));
   for (ChildProcess* a : {&a1, &a2}) {
     const int status = a->Wait(absl::Seconds(240));
     ASSERT_NE(status, -1) << "actor did not finish\n" << ReadFileOrEmpty(c.Log("learner"));
@@ -119,7 +119,7 @@ TEST(Cluster, TrainsBeatsRandomAndCountsAgreeAcrossRoles) {
   // Every episode and step an actor submitted was received and stored, once.
   const int64_t steps = SummaryField(c.Summary("actor-1"), "steps") +
                         SummaryField(c.Summary("actor-2"), "steps");
-  EXPECT_EQ(s->episodes_received(), 1800u);
+  EXPECT_EQ(s->episodes_received(), 3000u);
   EXPECT_EQ(static_cast<int64_t>(s->steps_received()), steps);
   EXPECT_EQ(static_cast<int64_t>(s->replay_size()), std::min<int64_t>(steps, 10000));
   for (const auto& a : s->actors()) {
@@ -139,7 +139,7 @@ TEST(Cluster, TrainsBeatsRandomAndCountsAgreeAcrossRoles) {
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->eval_episodes(), 200u);
   EXPECT_GT(s->eval_return(), 0.3) << "greedy return over the last 100 evaluation episodes";
-  EXPECT_EQ(s->episodes_received(), 1800u) << "evaluation episodes are never stored";
+  EXPECT_EQ(s->episodes_received(), 3000u) << "evaluation episodes are never stored";
 }
 
 TEST(Cluster, RecoversFromActorKillEnvServerRestartAndLearnerResume) {
