@@ -4,6 +4,7 @@
 #include "absl/strings/str_join.h"
 #include "common/status.h"
 #include "env_server/domains/goal/goal_domain.h"
+#include "env_server/domains/hfo/hfo_domain.h"
 #include "env_server/domains/platform/platform_domain.h"
 
 namespace mpdqn::domains {
@@ -15,6 +16,8 @@ const DomainRegistry& DomainRegistry::Global() {
     r->Alias("platform", "platform-v1");
     r->Register("goal-v1", goal::CreateGoalDomain);
     r->Alias("goal", "goal-v1");
+    r->Register("hfo-v1", hfo::CreateHfoDomain);
+    r->Alias("hfo", "hfo-v1");
     return r;
   }();
   return *registry;
