@@ -108,7 +108,7 @@ WorldModel ObserveWorld(const ServerState& s) {
   const double dist = std::sqrt(dx * dx + dy * dy);
   const double area = Server::kKickableArea;
   const bool ball_off_pitch = std::fabs(w.ball_pos.x) > 52.5 || std::fabs(w.ball_pos.y) > 34.0;
-  w.kickable = dist <= area - 0.05 || (ball_off_pitch && dist < area - 0.001);
+  w.kickable = dist <= area - 0.055 || (ball_off_pitch && dist < area - 0.001);
   return w;
 }
 
