@@ -2,16 +2,18 @@
 # Runs mpdqn-train for several algorithms × domains × seeds and appends one JSON line per run
 # (final greedy evaluation + wall time) to a results file; summarise with summarise_results.py.
 #   tools/experiments/paper_results.sh [--episodes-platform N] [--episodes-goal N]
-#        [--seeds "1 2 3"] [--algorithms "mpdqn pdqn"] [--domains "platform goal"] [--out DIR]
-# Defaults: the paper presets' budgets, seeds 1 2 3, MP-DQN and P-DQN, Platform and Goal.
+#        [--episodes-hfo N] [--seeds "1 2 3"] [--algorithms "mpdqn pdqn"] [--domains "platform goal"] [--out DIR]
+# Defaults: the paper presets' budgets, seeds 1 2 3, MP-DQN and P-DQN, Platform and Goal
+# (add --domains hfo for Half Field Offense).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-episodes_platform="" episodes_goal="" seeds="1 2 3" algorithms="mpdqn pdqn" domains="platform goal"
+episodes_platform="" episodes_goal="" episodes_hfo="" seeds="1 2 3" algorithms="mpdqn pdqn" domains="platform goal"
 out=runs/paper-results-$(date +%Y%m%d-%H%M%S)
 while (($#)); do
   case $1 in
     --episodes-platform) episodes_platform=$2; shift 2 ;;
     --episodes-goal) episodes_goal=$2; shift 2 ;;
+    --episodes-hfo) episodes_hfo=$2; shift 2 ;;
     --seeds) seeds=$2; shift 2 ;;
     --algorithms) algorithms=$2; shift 2 ;;
     --domains) domains=$2; shift 2 ;;
@@ -29,6 +31,7 @@ for domain in $domains; do
       extra=()
       [[ $domain == platform && -n $episodes_platform ]] && extra+=(--episodes "$episodes_platform")
       [[ $domain == goal && -n $episodes_goal ]] && extra+=(--episodes "$episodes_goal")
+      [[ $domain == hfo && -n $episodes_hfo ]] && extra+=(--episodes "$episodes_hfo")
       echo "[paper_results] $name ${extra[*]}"
       start=$SECONDS
       "$train" --config "deploy/configs/${domain}_${algorithm}.conf" --seed "$seed" "${extra[@]}" \
