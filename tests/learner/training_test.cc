@@ -2,6 +2,9 @@
 // run on Platform clearly beats a random policy; the rate limiter keeps the reference's
 // update-to-data ratio; checkpoints round-trip; unknown preset keys are rejected.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
 #include <unistd.h>
 
 #include "common/config_file.h"
@@ -120,16 +123,30 @@ TEST(TrainerConfig, RejectsUnknownKeysAndBadValues) {
 }
 
 TEST(TrainerConfig, EveryShippedPresetParses) {
-  int presets = 0;
-  for (const char* name : {"platform_mpdqn", "platform_pdqn", "platform_spdqn", "platform_paddpg",
-                           "goal_mpdqn", "goal_pdqn", "goal_spdqn", "goal_paddpg"}) {
-    auto options = LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/" + name + ".conf");
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(MPDQN_SOURCE_DIR) +
+                                                           "/deploy/configs")) {
+    if (e.path().extension() == ".conf") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  for (const std::string& name : names) {
+    auto options =
+        LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/" + name + ".conf");
     ASSERT_TRUE(options.ok()) << options.status();
     auto config = TrainerConfigFrom(*options);
     EXPECT_TRUE(config.ok()) << name << ": " << config.status();
-    ++presets;
   }
-  EXPECT_EQ(presets, 8);
+  // Platform, Goal and HFO × MP-DQN, P-DQN, SP-DQN, PA-DDPG.
+  EXPECT_EQ(names.size(), 12u);
+  // The HFO presets follow the paper where it differs from the script (hfo.md §9.2).
+  for (const char* name : {"hfo_mpdqn", "hfo_pdqn", "hfo_spdqn", "hfo_paddpg"}) {
+    auto options =
+        LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/" + name + ".conf");
+    ASSERT_TRUE(options.ok()) << name << ": " << options.status();
+    EXPECT_EQ(options->at("episodes"), "30000") << name;
+    EXPECT_EQ(options->at("beta"), "0.25") << name;
+    EXPECT_EQ(options->at("domain"), "hfo") << name;
+  }
 }
 
 }  // namespace
