@@ -48,6 +48,8 @@ ABSL_FLAG(int64_t, max_episodes, 0, "Stop after this many episodes (0 = run unti
 ABSL_FLAG(std::string, summary_file, "", "On exit, write a JSON summary (episodes, steps, ...).");
 ABSL_FLAG(int, status_port, -1, "Serve ActorService.GetStatus on this loopback port (0 = any, -1 = off).");
 ABSL_FLAG(std::string, status_port_file, "", "Write the status port here once serving.");
+ABSL_FLAG(int, submit_window, 32,
+          "Episodes written to the learner before waiting for their acknowledgements.");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
 namespace mpdqn {
@@ -131,48 +133,132 @@ absl::StatusOr<nets::NetworkConfig> NetworksFrom(const v1::NetworkArchitecture& 
   return c;
 }
 
-// The episode stream to the learner: one request in flight, resubmitted after a reconnect
-// until acknowledged.
+// The episode stream to the learner, pipelined: up to `window` episodes are written without
+// waiting for their acknowledgements (a reader thread collects them), so the actor keeps
+// stepping while the learner inserts. Unacknowledged episodes are kept and written again, in
+// order and with their sequence numbers, after a reconnect; the learner drops any it already
+// accepted (same stream id and sequence), so every episode is stored exactly once. The window
+// carries the learner's back-pressure: when it is full, Submit waits.
 class EpisodeSink {
  public:
-  EpisodeSink(ChannelConfig channel, std::string actor_id, bool eval)
+  EpisodeSink(ChannelConfig channel, std::string actor_id, bool eval, size_t window)
       : channel_(std::move(channel)), actor_id_(std::move(actor_id)), eval_(eval),
-        backoff_(std::random_device{}()) {}
+        window_(std::max<size_t>(1, window)), backoff_(std::random_device{}()),
+        stream_id_(std::random_device{}() | (uint64_t{std::random_device{}()} << 32) | 1) {}
+  ~EpisodeSink() { Reset(); }
 
-  // Returns false only when stopping.
-  bool Submit(const v1::EpisodeData& episode) {
+  // Queues one episode of `steps` steps. Returns false only when stopping.
+  bool Submit(const v1::EpisodeData& episode, int64_t steps) {
+    Pending p;
+    p.request.set_actor_id(actor_id_);
+    p.request.set_evaluation(eval_);
+    p.request.set_stream_id(stream_id_);
+    *p.request.mutable_episode() = episode;
+    p.steps = steps;
+    {
+      absl::MutexLock lock(&mu_);
+      p.request.set_sequence(++sequence_);
+      pending_.push_back(std::move(p));
+    }
+    return Drain(window_ - 1, absl::InfiniteFuture(), true);
+  }
+  // Waits until every queued episode is acknowledged (also after a stop signal); false at
+  // `deadline`.
+  bool Flush(absl::Time deadline) { return Drain(0, deadline, false); }
+  size_t unacknowledged() {
+    absl::MutexLock lock(&mu_);
+    return pending_.size();
+  }
+
+  uint64_t rejected() {
+    absl::MutexLock lock(&mu_);
+    return rejected_;
+  }
+  // Episodes and steps the learner accepted.
+  std::pair<int64_t, int64_t> accepted() {
+    absl::MutexLock lock(&mu_);
+    return {accepted_episodes_, accepted_steps_};
+  }
+
+ private:
+  struct Pending {
     v1::SubmitEpisodesRequest request;
-    request.set_actor_id(actor_id_);
-    request.set_evaluation(eval_);
-    *request.mutable_episode() = episode;
-    while (!g_stop) {
+    int64_t steps = 0;
+  };
+
+  // Writes what is queued and waits until at most `max_pending` episodes are unacknowledged,
+  // reconnecting (and rewriting the unacknowledged ones) whenever the stream breaks.
+  bool Drain(size_t max_pending, absl::Time deadline, bool stop_on_signal) {
+    while (!(stop_on_signal && g_stop)) {
       if (!stream_ && !Connect()) {
+        if (absl::Now() > deadline) return false;
         backoff_.Wait();
         continue;
       }
-      request.set_sequence(++sequence_);
-      v1::SubmitEpisodesResponse response;
-      if (stream_->Write(request) && stream_->Read(&response)) {
+      if (!WriteQueued()) {
+        spdlog::warn("episode stream to {} broke; reconnecting", channel_.target);
+        Reset();
+        backoff_.Wait();
+        continue;
+      }
+      absl::MutexLock lock(&mu_);
+      auto ready = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+        return pending_.size() <= max_pending || broken_ || written_ < pending_.size();
+      };
+      mu_.AwaitWithTimeout(absl::Condition(&ready), absl::Milliseconds(200));
+      if (pending_.size() <= max_pending) {
         backoff_.Reset();
-        if (!response.accepted()) {
-          ++rejected_;
-          spdlog::warn("learner rejected an episode: {}", response.error().message());
-          if (response.error().code() == static_cast<int>(absl::StatusCode::kDeadlineExceeded)) {
-            continue;  // back-pressure timeout: resubmit
-          }
-        }
         return true;
       }
-      spdlog::warn("episode stream to {} broke; reconnecting", channel_.target);
-      Reset();
-      backoff_.Wait();
+      if (absl::Now() > deadline) return false;
     }
     return false;
   }
-  uint64_t rejected() const { return rejected_; }
-  ~EpisodeSink() { Reset(); }
 
- private:
+  // Writes every queued episode this stream has not carried yet; false if the stream broke.
+  bool WriteQueued() {
+    while (true) {
+      v1::SubmitEpisodesRequest request;
+      {
+        absl::MutexLock lock(&mu_);
+        if (broken_) return false;
+        if (written_ >= pending_.size()) return true;
+        request = pending_[written_].request;
+        ++written_;
+      }
+      if (!stream_->Write(request)) return false;
+    }
+  }
+
+  void ReadAcks(grpc::ClientReaderWriter<v1::SubmitEpisodesRequest,
+                                         v1::SubmitEpisodesResponse>* stream) {
+    v1::SubmitEpisodesResponse response;
+    while (stream->Read(&response)) {
+      absl::MutexLock lock(&mu_);
+      // Acknowledgements come in the order the episodes were written.
+      while (!pending_.empty() && pending_.front().request.sequence() <= response.sequence()) {
+        Pending p = std::move(pending_.front());
+        pending_.pop_front();
+        --written_;
+        if (p.request.sequence() != response.sequence()) continue;
+        if (response.accepted()) {
+          ++accepted_episodes_;
+          accepted_steps_ += p.steps;
+        } else if (response.error().code() ==
+                   static_cast<int>(absl::StatusCode::kDeadlineExceeded)) {
+          // Back-pressure timeout: queue it again (a new sequence number, at the end).
+          p.request.set_sequence(++sequence_);
+          pending_.push_back(std::move(p));
+        } else {
+          ++rejected_;
+          spdlog::warn("learner rejected an episode: {}", response.error().message());
+        }
+      }
+    }
+    absl::MutexLock lock(&mu_);
+    broken_ = true;
+  }
+
   bool Connect() {
     auto ch = MakeChannel(channel_);
     if (!ch.ok()) return false;
@@ -180,11 +266,19 @@ class EpisodeSink {
     context_ = std::make_unique<grpc::ClientContext>();
     PrepareContext(context_.get(), channel_, absl::InfiniteDuration());
     stream_ = stub_->SubmitEpisodes(context_.get());
-    return stream_ != nullptr;
+    if (!stream_) return false;
+    {
+      absl::MutexLock lock(&mu_);
+      broken_ = false;
+      written_ = 0;  // a new stream carries every unacknowledged episode again
+    }
+    reader_ = std::thread(&EpisodeSink::ReadAcks, this, stream_.get());
+    return true;
   }
   void Reset() {
     if (stream_) {
       context_->TryCancel();
+      if (reader_.joinable()) reader_.join();
       stream_->Finish().ok();
     }
     stream_.reset();
@@ -194,12 +288,21 @@ class EpisodeSink {
   ChannelConfig channel_;
   std::string actor_id_;
   bool eval_;
+  const size_t window_;
   Backoff backoff_;
+  const uint64_t stream_id_;
   std::unique_ptr<v1::LearnerService::Stub> stub_;
   std::unique_ptr<grpc::ClientContext> context_;
   std::unique_ptr<grpc::ClientReaderWriter<v1::SubmitEpisodesRequest, v1::SubmitEpisodesResponse>>
       stream_;
-  uint64_t sequence_ = 0, rejected_ = 0;
+  std::thread reader_;
+  absl::Mutex mu_;
+  uint64_t sequence_ ABSL_GUARDED_BY(mu_) = 0;
+  std::deque<Pending> pending_ ABSL_GUARDED_BY(mu_);
+  size_t written_ ABSL_GUARDED_BY(mu_) = 0;
+  bool broken_ ABSL_GUARDED_BY(mu_) = false;
+  uint64_t rejected_ ABSL_GUARDED_BY(mu_) = 0;
+  int64_t accepted_episodes_ ABSL_GUARDED_BY(mu_) = 0, accepted_steps_ ABSL_GUARDED_BY(mu_) = 0;
 };
 
 // Figures this actor reports through ActorService.GetStatus.
@@ -285,7 +388,7 @@ absl::Status Run() {
   ChannelConfig learner_channel{absl::GetFlag(FLAGS_learner), token};
   LatestPolicy latest;
   std::thread watcher(WatchPolicy, learner_channel, &latest, actor_id);
-  EpisodeSink sink(learner_channel, actor_id, eval);
+  EpisodeSink sink(learner_channel, actor_id, eval, absl::GetFlag(FLAGS_submit_window));
 
   // Wait for the first policy.
   v1::NetworkArchitecture architecture;
@@ -385,7 +488,7 @@ absl::Status Run() {
         EpisodeToProto(finished[i], &data);
         data.set_goal_scored(summaries[i].second.goal);
         data.set_policy_version(applied_version);
-        if (!sink.Submit(data)) break;
+        if (!sink.Submit(data, finished[i].length())) break;
         ++episodes;
         steps += finished[i].length();
         return_sum += summaries[i].second.episode_return;
@@ -393,8 +496,9 @@ absl::Status Run() {
         figures.steps.Add(finished[i].length());
         {
           absl::MutexLock lock(&figures.mu);
-          figures.status.set_episodes_submitted(episodes);
-          figures.status.set_steps_submitted(steps);
+          const auto [accepted_episodes, accepted_steps] = sink.accepted();
+          figures.status.set_episodes_submitted(accepted_episodes);
+          figures.status.set_steps_submitted(accepted_steps);
           figures.status.set_episodes_rejected(sink.rejected());
           figures.status.set_policy_version(applied_version);
           figures.status.set_epsilon(eval ? 0.0 : epsilon);
@@ -409,11 +513,19 @@ absl::Status Run() {
       }
     }
   }
-  spdlog::info("{}: {} episodes ({} steps) submitted, {} in-flight episodes dropped, {} rejected, "
-               "{} sessions", actor_id, episodes, steps, dropped, sink.rejected(), sessions);
+  // Wait for the acknowledgements of what is written (briefly after a stop signal).
+  if (!sink.Flush(absl::Now() + (g_stop ? absl::Seconds(5) : absl::Seconds(120)))) {
+    spdlog::warn("{}: {} episodes were written but not acknowledged by the learner", actor_id,
+                 sink.unacknowledged());
+  }
+  const auto [accepted_episodes, accepted_steps] = sink.accepted();
+  spdlog::info("{}: {} episodes ({} steps) accepted by the learner, {} in-flight episodes "
+               "dropped, {} rejected, {} sessions", actor_id, accepted_episodes, accepted_steps,
+               dropped, sink.rejected(), sessions);
   if (!absl::GetFlag(FLAGS_summary_file).empty()) {
     std::ofstream(absl::GetFlag(FLAGS_summary_file))
-        << "{\"actor_id\":\"" << actor_id << "\",\"episodes\":" << episodes << ",\"steps\":" << steps
+        << "{\"actor_id\":\"" << actor_id << "\",\"episodes\":" << accepted_episodes
+        << ",\"steps\":" << accepted_steps << ",\"unacknowledged\":" << sink.unacknowledged()
         << ",\"dropped\":" << dropped << ",\"rejected\":" << sink.rejected()
         << ",\"sessions\":" << sessions
         << ",\"mean_return\":" << (episodes ? return_sum / episodes : 0.0)

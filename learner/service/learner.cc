@@ -115,7 +115,8 @@ void Learner::CountError(const std::string& kind) {
 }
 
 absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData& data,
-                             bool evaluation, absl::Duration max_wait) {
+                             bool evaluation, absl::Duration max_wait, uint64_t stream_id,
+                             uint64_t sequence) {
   const Episode episode = EpisodeFromProto(data);
   if (absl::Status s = episode.Validate(); !s.ok()) {
     CountError("invalid_episode");
@@ -143,7 +144,19 @@ absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData&
       }
     }
     if (stopping_) return absl::UnavailableError("learner is shutting down");
-    RETURN_IF_ERROR(core_->InsertEpisode(episode));
+    if (stream_id != 0) {
+      auto& [known_stream, known_sequence] = accepted_sequence_[actor_id];
+      if (known_stream == stream_id && sequence <= known_sequence) {
+        spdlog::debug("{}: episode {} was stored before (resent after a reconnect)", actor_id,
+                      sequence);
+        return absl::OkStatus();  // accepted before; its acknowledgement was lost
+      }
+      RETURN_IF_ERROR(core_->InsertEpisode(episode));
+      known_stream = stream_id;
+      known_sequence = sequence;
+    } else {
+      RETURN_IF_ERROR(core_->InsertEpisode(episode));
+    }
     RefreshFigures();
     ++global_episodes_;
     episodes_rate_.Add(1);

@@ -53,8 +53,11 @@ class Learner {
 
   // Validates and stores (or, for evaluation, scores) one episode. Waits up to `max_wait`
   // for the update backlog to shrink first; DeadlineExceeded if it does not (not stored).
+  // With a `stream_id`, an episode whose (actor_id, stream_id, sequence) was already accepted
+  // is acknowledged again without being stored (an actor's resend after a reconnect).
   absl::Status Submit(const std::string& actor_id, const v1::EpisodeData& episode,
-                      bool evaluation, absl::Duration max_wait);
+                      bool evaluation, absl::Duration max_wait, uint64_t stream_id = 0,
+                      uint64_t sequence = 0);
   // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
   std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
                                                       absl::Duration max_wait);
@@ -89,6 +92,9 @@ class Learner {
   // Submissions waiting for core_mu_; the update loop steps aside for them between updates
   // (a free-running loop would otherwise starve them).
   std::atomic<int> waiting_submissions_{0};
+  // Per actor id: the stream id and highest sequence of its last accepted training episode.
+  std::map<std::string, std::pair<uint64_t, uint64_t>> accepted_sequence_
+      ABSL_GUARDED_BY(core_mu_);
   struct Figures {
     std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};
     std::atomic<double> samples_per_insert{0}, q_loss{0}, actor_objective{0};

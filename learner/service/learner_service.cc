@@ -22,7 +22,8 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
     absl::Status s = request.has_episode()
                          ? learner_->Submit(actor, request.episode(), request.evaluation(),
-                                            absl::Seconds(30))
+                                            absl::Seconds(30), request.stream_id(),
+                                            request.sequence())
                          : absl::InvalidArgumentError("request carries no episode");
     response.set_accepted(s.ok());
     if (!s.ok()) {

@@ -1,6 +1,6 @@
 # End-to-end tests of the distributed runtime with real processes on loopback ports.
 add_executable(cluster_test cluster_test.cc)
-target_link_libraries(cluster_test PRIVATE mpdqn::proto mpdqn::grpc_util mpdqn_process_testing
+target_link_libraries(cluster_test PRIVATE mpdqn::proto mpdqn::grpc_util mpdqn::wire mpdqn_process_testing
                       GTest::gtest_main)
 target_compile_definitions(cluster_test PRIVATE
   MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

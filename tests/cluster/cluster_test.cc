@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "common/grpc/grpc_util.h"
+#include "common/wire/episode_wire.h"
 #include "mpdqn/v1/actor_service.grpc.pb.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 #include "tests/testing/process.h"
@@ -93,6 +94,11 @@ class Cluster {
   ChildProcess env_, learner_;
   std::string dir_;
   int env_port_ = 0, learner_port_ = 0;
+
+ public:
+  v1::LearnerService::Stub* stub() { return stub_.get(); }
+
+ private:
   std::unique_ptr<v1::LearnerService::Stub> stub_;
 };
 
@@ -204,6 +210,57 @@ TEST(Cluster, RecoversFromActorKillEnvServerRestartAndLearnerResume) {
   EXPECT_NE(actor.Wait(absl::Seconds(20)), -1);
   c.learner_.Signal(SIGTERM);
   c.learner_.Wait(absl::Seconds(30));
+}
+
+// An actor writes unacknowledged episodes again after a reconnect; the learner stores each
+// (actor, stream id, sequence) once and acknowledges the repeat.
+TEST(Cluster, ResentEpisodesAreStoredOnce) {
+  Cluster c;
+  ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
+  Episode e;  // a 3-step Platform episode
+  e.observation_size = 9;
+  e.parameter_size = 3;
+  e.observations.assign(4 * 9, 0.5f);
+  e.actions = {0, 1, 2};
+  e.params.assign(3 * 3, 0.1f);
+  e.rewards = {0.1, 0.2, 0.3};
+  e.terminal = true;
+  auto send = [&](grpc::ClientReaderWriter<v1::SubmitEpisodesRequest,
+                                           v1::SubmitEpisodesResponse>* stream,
+                  uint64_t stream_id, uint64_t sequence) {
+    v1::SubmitEpisodesRequest r;
+    r.set_actor_id("resender");
+    r.set_stream_id(stream_id);
+    r.set_sequence(sequence);
+    EpisodeToProto(e, r.mutable_episode());
+    v1::SubmitEpisodesResponse ack;
+    EXPECT_TRUE(stream->Write(r));
+    EXPECT_TRUE(stream->Read(&ack));
+    EXPECT_TRUE(ack.accepted()) << ack.error().message();
+    EXPECT_EQ(ack.sequence(), sequence);
+  };
+  for (int connection = 0; connection < 2; ++connection) {  // the second one "reconnects"
+    grpc::ClientContext context;
+    auto stream = c.stub()->SubmitEpisodes(&context);
+    send(stream.get(), 77, 1);
+    send(stream.get(), 77, 2);
+    stream->WritesDone();
+    EXPECT_TRUE(stream->Finish().ok());
+  }
+  {
+    grpc::ClientContext context;
+    auto stream = c.stub()->SubmitEpisodes(&context);
+    send(stream.get(), 77, 3);  // new
+    send(stream.get(), 78, 1);  // another actor process with the same id: new
+    send(stream.get(), 0, 0);   // no stream id: never treated as a repeat
+    send(stream.get(), 0, 0);
+    stream->WritesDone();
+    EXPECT_TRUE(stream->Finish().ok());
+  }
+  auto s = c.Status();
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->episodes_received(), 6u);
+  EXPECT_EQ(s->steps_received(), 18u);
 }
 
 }  // namespace
