@@ -46,6 +46,7 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
   r.std_return = std::sqrt(std::max(0.0, sum_sq / episodes - r.mean_return * r.mean_return));
   r.p_goal = static_cast<double>(goals) / episodes;
   r.mean_steps_to_goal = goals ? goal_steps / goals : 0.0;
+  r.steps_to_goal_per_episode = goal_steps / episodes;
   r.mean_length = length_sum / episodes;
   r.seconds = absl::ToDoubleSeconds(absl::Now() - start);
   return r;

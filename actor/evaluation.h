@@ -15,6 +15,9 @@ struct EvaluationResult {
   double std_return = 0.0;
   double p_goal = 0.0;                // fraction of episodes ending in a goal
   double mean_steps_to_goal = 0.0;    // actions per goal-scoring episode (0 if none)
+  // The MP-DQN scripts' "Ave. timesteps per goal": steps of goal episodes / all episodes
+  // (= p_goal × mean_steps_to_goal; hfo.md §6.2).
+  double steps_to_goal_per_episode = 0.0;
   double mean_length = 0.0;
   double seconds = 0.0;
 };

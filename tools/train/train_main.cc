@@ -35,9 +35,9 @@ std::string EvalJson(const char* kind, const learner::TrainProgress& p,
   return absl::StrFormat(
       "{\"kind\":\"%s\",\"train_episodes\":%d,\"updates\":%d,\"eval_episodes\":%d,"
       "\"mean_return\":%.6f,\"std_return\":%.6f,\"p_goal\":%.4f,\"mean_steps_to_goal\":%.3f,"
-      "\"mean_length\":%.3f,\"eval_seconds\":%.2f}",
+      "\"steps_to_goal_per_episode\":%.3f,\"mean_length\":%.3f,\"eval_seconds\":%.2f}",
       kind, p.episodes, p.updates, e.episodes, e.mean_return, e.std_return, e.p_goal,
-      e.mean_steps_to_goal, e.mean_length, e.seconds);
+      e.mean_steps_to_goal, e.steps_to_goal_per_episode, e.mean_length, e.seconds);
 }
 
 absl::Status Run() {
@@ -117,8 +117,10 @@ absl::Status Run() {
     emit(EvalJson("final_eval", last, e));
     std::printf(
         "final greedy evaluation (%d episodes, no exploration): mean return %.4f ± %.4f, "
-        "P(goal) %.3f, steps to goal %.2f; training %.1f s, %lld updates, %lld steps\n",
-        e.episodes, e.mean_return, e.std_return, e.p_goal, e.mean_steps_to_goal, last.elapsed_s,
+        "P(goal) %.3f, steps to goal %.2f (per goal episode; over all episodes %.2f); "
+        "training %.1f s, %lld updates, %lld steps\n",
+        e.episodes, e.mean_return, e.std_return, e.p_goal, e.mean_steps_to_goal,
+        e.steps_to_goal_per_episode, last.elapsed_s,
         static_cast<long long>(last.updates), static_cast<long long>(last.steps));
   }
   return absl::OkStatus();
