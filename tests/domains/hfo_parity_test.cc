@@ -25,6 +25,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "env_server/domains/hfo/hfo_domain.h"
+#include "tests/domains/hfo_golden.h"
 #include "tests/testing/golden.h"
 
 namespace mpdqn::testing {
@@ -152,31 +153,6 @@ void CompareFeatures(const std::string& where, const std::vector<double>& want,
   }
 }
 
-// The server state of a recorded first observation (HFO API: placement two cycles earlier).
-ServerState LoadState(const Struct& gt) {
-  ServerState s;
-  const Struct& ball = Obj(gt, "ball");
-  const Struct& agent = Obj(gt, "agent");
-  s.time = static_cast<int>(Num(gt, "cycle"));
-  s.ball_pos = {Num(ball, "x"), Num(ball, "y")};
-  s.ball_vel = {Num(ball, "vx"), Num(ball, "vy")};
-  s.player_pos = {Num(agent, "x"), Num(agent, "y")};
-  s.player_vel = {Num(agent, "vx"), Num(agent, "vy")};
-  s.body = Num(agent, "body_rad");
-  s.stamina = Num(agent, "stamina");
-  s.effort = Num(agent, "effort");
-  s.recovery = Num(agent, "recovery");
-  s.capacity = Num(agent, "capacity");
-  s.collide_ball = Num(agent, "collide_ball") != 0;
-  s.collide_post = Num(agent, "collide_post") != 0;
-  s.trial_start = s.time - 2;
-  const double dx = s.ball_pos.x - s.player_pos.x, dy = s.ball_pos.y - s.player_pos.y;
-  s.held = dx * dx + dy * dy < std::pow(domains::hfo::Server::kKickableArea, 2);
-  s.untouched = s.held ? 0 : 2;
-  s.prev_ball = s.ball_pos;
-  return s;
-}
-
 TEST(HfoGolden, FilesArePresent) {
   ASSERT_GE(NoiseOffFiles().size(), 1u)
       << "no noise-off files in " << GoldenDir() << "/hfo-real (set MPDQN_GOLDEN_DIR)";
@@ -215,7 +191,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
     if (type == "episode_start") {
       const std::vector<double> obs = Nums(rec, "obs");
       if (!loaded) {
-        domain.server().set_state(LoadState(Obj(rec, "gt")));
+        domain.server().set_state(ServerStateFromRecord(Obj(rec, "gt")));
         domain.SyncWorld(obs.at(58) > 0, Status::kInGame);
         loaded = true;
       }

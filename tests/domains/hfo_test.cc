@@ -10,6 +10,7 @@
 #include "absl/strings/str_split.h"
 #include "env_server/domains/hfo/hfo_domain.h"
 #include "env_server/domains/registry.h"
+#include "tests/domains/hfo_golden.h"
 #include "tests/testing/golden.h"
 
 namespace mpdqn::domains::hfo {
@@ -344,23 +345,6 @@ TEST(HfoNoise, RealServerDeviationsFromNoiseFreePhysicsStayWithinTheNoiseBounds)
   ASSERT_GT(records.size(), 100u) << path;
   NumpyRandomState rng;
   Server server({.noise = false}, &rng, &rng);
-  auto load = [](const testing::Struct& gt) {
-    ServerState s;
-    const testing::Struct& ball = Obj(gt, "ball");
-    const testing::Struct& agent = Obj(gt, "agent");
-    s.time = static_cast<int>(Num(gt, "cycle"));
-    s.trial_start = s.time - 2;
-    s.ball_pos = {Num(ball, "x"), Num(ball, "y")};
-    s.ball_vel = {Num(ball, "vx"), Num(ball, "vy")};
-    s.player_pos = {Num(agent, "x"), Num(agent, "y")};
-    s.player_vel = {Num(agent, "vx"), Num(agent, "vy")};
-    s.body = Num(agent, "body_rad");
-    s.stamina = Num(agent, "stamina");
-    s.effort = Num(agent, "effort");
-    s.recovery = Num(agent, "recovery");
-    s.prev_ball = s.ball_pos;
-    return s;
-  };
   const testing::Struct* prev = nullptr;
   int checked = 0, commands_matched = 0;
   double max_ball_use = 0, max_player_use = 0;
@@ -373,7 +357,7 @@ TEST(HfoNoise, RealServerDeviationsFromNoiseFreePhysicsStayWithinTheNoiseBounds)
     const bool skip = Num(rec, "status") != 0 || Num(Obj(gt, "agent"), "collide_ball") != 0 ||
                       Num(Obj(gt, "agent"), "collide_post") != 0;
     if (!skip) {
-      const ServerState s = load(*prev);
+      const ServerState s = testing::ServerStateFromRecord(*prev);
       // The command our client would send from the recorded state, against the recorded one.
       const testing::Struct& action = Obj(rec, "action");
       const std::vector<double> params = testing::Nums(action, "params");
