@@ -28,12 +28,22 @@ const std::string kSet =
 class Cluster {
  public:
   Cluster() : dir_(MakeTempDir("mpdqn-cluster-test-")) {}
+  // Every process started after this call requires (servers) or sends (clients) the token.
+  void UseToken(const std::string& token) {
+    token_ = token;
+    std::ofstream(dir_ + "/token") << token << "\n";
+  }
+  std::vector<std::string> TokenArgs() const {
+    if (token_.empty()) return {};
+    return {"--auth_token_file=" + dir_ + "/token"};
+  }
 
   bool StartEnv(int port = 0) {
     std::remove((dir_ + "/env.port").c_str());
-    if (!env_.Start({MPDQN_ENV_SERVER_BIN, "--port=" + std::to_string(port),
-                     "--port_file=" + dir_ + "/env.port"},
-                    dir_ + "/env.log")) {
+    std::vector<std::string> argv = {MPDQN_ENV_SERVER_BIN, "--port=" + std::to_string(port),
+                                     "--port_file=" + dir_ + "/env.port"};
+    for (const auto& a : TokenArgs()) argv.push_back(a);
+    if (!env_.Start(argv, dir_ + "/env.log")) {
       return false;
     }
     env_port_ = WaitForPortFile(dir_ + "/env.port", absl::Seconds(20));
@@ -47,11 +57,12 @@ class Cluster {
                                      "--checkpoint_dir=" + dir_ + "/checkpoints",
                                      "--publish_every=20"};
     if (resume) argv.push_back("--resume");
+    for (const auto& a : TokenArgs()) argv.push_back(a);
     if (!learner_.Start(argv, dir_ + "/learner.log")) return false;
     learner_port_ = WaitForPortFile(dir_ + "/learner.port", absl::Seconds(30));
     if (learner_port_ == 0) return false;
     stub_ = v1::LearnerService::NewStub(
-        MakeChannel(ChannelConfig{"127.0.0.1:" + std::to_string(learner_port_)}).value());
+        MakeChannel(ChannelConfig{"127.0.0.1:" + std::to_string(learner_port_), token_}).value());
     return true;
   }
   std::vector<std::string> ActorArgs(const std::string& id, int64_t max_episodes, bool eval) {
@@ -66,6 +77,7 @@ class Cluster {
       argv.push_back("--eval");
       argv.push_back("--eval_pause_s=0");
     }
+    for (const auto& a : TokenArgs()) argv.push_back(a);
     return argv;
   }
   std::string Summary(const std::string& id) const { return dir_ + "/" + id + ".json"; }
@@ -73,7 +85,7 @@ class Cluster {
 
   absl::StatusOr<v1::LearnerStatusResponse> Status() {
     grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    PrepareContext(&context, ChannelConfig{"", token_}, absl::Seconds(5));
     v1::LearnerStatusResponse s;
     grpc::Status st = stub_->GetStatus(&context, {}, &s);
     if (!st.ok()) return FromGrpcStatus(st);
@@ -92,7 +104,7 @@ class Cluster {
   }
 
   ChildProcess env_, learner_;
-  std::string dir_;
+  std::string dir_, token_;
   int env_port_ = 0, learner_port_ = 0;
 
  public:
@@ -261,6 +273,49 @@ TEST(Cluster, ResentEpisodesAreStoredOnce) {
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(s->episodes_received(), 6u);
   EXPECT_EQ(s->steps_received(), 18u);
+}
+
+// With a token every service refuses anonymous callers, and actors holding the token train.
+TEST(Cluster, TokenProtectsEveryServiceAndActorsWithItTrain) {
+  Cluster c;
+  c.UseToken("cluster-test-token-7f3a");
+  ASSERT_TRUE(c.StartEnv()) << ReadFileOrEmpty(c.Log("env"));
+  ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
+  ChildProcess actor;
+  ASSERT_TRUE(actor.Start(c.ActorArgs("actor", 300, false), c.Log("actor")));
+  const int status = actor.Wait(absl::Seconds(120));
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFileOrEmpty(c.Log("actor"));
+  auto s = c.Status();  // the fixture's stub sends the token
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->episodes_received(), 300u);
+
+  auto anonymous = v1::LearnerService::NewStub(
+      MakeChannel(ChannelConfig{"127.0.0.1:" + std::to_string(c.learner_port_)}).value());
+  {
+    grpc::ClientContext context;
+    v1::LearnerStatusResponse out;
+    EXPECT_EQ(anonymous->GetStatus(&context, {}, &out).error_code(),
+              grpc::StatusCode::UNAUTHENTICATED);
+  }
+  {
+    grpc::ClientContext context;
+    auto stream = anonymous->SubmitEpisodes(&context);
+    v1::SubmitEpisodesRequest r;
+    r.set_actor_id("intruder");
+    stream->Write(r);
+    v1::SubmitEpisodesResponse ack;
+    EXPECT_FALSE(stream->Read(&ack));
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
+  {
+    grpc::ClientContext context;
+    PrepareContext(&context, ChannelConfig{"", "guess"}, absl::Seconds(5));
+    v1::LearnerStatusResponse out;
+    EXPECT_EQ(anonymous->GetStatus(&context, {}, &out).error_code(),
+              grpc::StatusCode::UNAUTHENTICATED)
+        << "a wrong token";
+  }
+  EXPECT_EQ(c.Status()->episodes_received(), 300u) << "nothing anonymous was stored";
 }
 
 }  // namespace
