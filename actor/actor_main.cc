@@ -48,7 +48,7 @@ ABSL_FLAG(int64_t, max_episodes, 0, "Stop after this many episodes (0 = run unti
 ABSL_FLAG(std::string, summary_file, "", "On exit, write a JSON summary (episodes, steps, ...).");
 ABSL_FLAG(int, status_port, -1, "Serve ActorService.GetStatus on this loopback port (0 = any, -1 = off).");
 ABSL_FLAG(std::string, status_port_file, "", "Write the status port here once serving.");
-ABSL_FLAG(int, submit_window, 32,
+ABSL_FLAG(int, submit_window, 4,
           "Episodes written to the learner before waiting for their acknowledgements.");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 

@@ -3,6 +3,7 @@
 # learner, on free ports, with logs, metrics and checkpoints under one run directory.
 #   deploy/local_cluster.sh up [--config FILE] [--env_servers E] [--actors A] [--num_envs N]
 #                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
+#                              [--submit_window W]  (actors: unacknowledged episodes, default 4)
 #   deploy/local_cluster.sh wait --episodes N [--poll_s 10] [--run_dir DIR]   progress until the
 #                              learner has received N training episodes
 #   deploy/local_cluster.sh eval --episodes N [--run_dir DIR]   greedy evaluation of the current
@@ -17,7 +18,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${MPDQN_BUILD_DIR:-build}
 cmd=${1:-}; shift || true
 config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
-episodes=0 poll_s=10
+episodes=0 poll_s=10 submit_window=""
 while (($#)); do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -29,6 +30,7 @@ while (($#)); do
     --set) set=$2; shift 2 ;;
     --episodes) episodes=$2; shift 2 ;;
     --poll_s) poll_s=$2; shift 2 ;;
+    --submit_window) submit_window=$2; shift 2 ;;
     *) echo "local_cluster: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -79,7 +81,7 @@ case $cmd in
       "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
         --env_servers="$envs" --num_envs="$num_envs" --seed=$((i * 7919)) --actor_id="actor-$i" \
         --summary_file="$run_dir/actor-$i.summary.json" --status_port=0 \
-        --status_port_file="$run_dir/actor-$i.status.port" >"$run_dir/logs/actor-$i.log" 2>&1 &
+        ${submit_window:+--submit_window="$submit_window"} --status_port_file="$run_dir/actor-$i.status.port" >"$run_dir/logs/actor-$i.log" 2>&1 &
       echo $! >"$run_dir/actor-$i.pid"
     done
     "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
