@@ -198,6 +198,7 @@ class EpisodeSink {
       if (!WriteQueued()) {
         spdlog::warn("episode stream to {} broke; reconnecting", channel_.target);
         Reset();
+        if (absl::Now() > deadline) return false;
         backoff_.Wait();
         continue;
       }
