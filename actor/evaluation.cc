@@ -8,6 +8,30 @@
 
 namespace mpdqn::actor {
 
+void EvaluationTally::Add(const EpisodeSummary& s) {
+  ++episodes_;
+  sum_ += s.episode_return;
+  sum_sq_ += s.episode_return * s.episode_return;
+  length_sum_ += s.length;
+  if (s.goal) {
+    ++goals_;
+    goal_steps_ += s.length;
+  }
+}
+
+EvaluationResult EvaluationTally::Result() const {
+  EvaluationResult r;
+  r.episodes = episodes_;
+  if (episodes_ == 0) return r;
+  r.mean_return = sum_ / episodes_;
+  r.std_return = std::sqrt(std::max(0.0, sum_sq_ / episodes_ - r.mean_return * r.mean_return));
+  r.p_goal = static_cast<double>(goals_) / episodes_;
+  r.mean_steps_to_goal = goals_ ? goal_steps_ / goals_ : 0.0;
+  r.steps_to_goal_per_episode = goal_steps_ / episodes_;
+  r.mean_length = length_sum_ / episodes_;
+  return r;
+}
+
 absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
                                                 BatchedEnvironment* env, int episodes) {
   if (episodes < 1) return absl::InvalidArgumentError("evaluation needs at least one episode");
@@ -17,8 +41,7 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
   std::vector<int> quota(n, episodes / n);
   for (int i = 0; i < episodes % n; ++i) ++quota[i];
   int remaining = episodes;
-  double sum = 0, sum_sq = 0, length_sum = 0, goal_steps = 0;
-  int goals = 0;
+  EvaluationTally tally;
   v1::StepRequest request;
   v1::StepResponse response;
   std::vector<std::pair<int, EpisodeSummary>> summaries;
@@ -31,23 +54,10 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
       if (quota[i] == 0) continue;
       --quota[i];
       --remaining;
-      sum += s.episode_return;
-      sum_sq += s.episode_return * s.episode_return;
-      length_sum += s.length;
-      if (s.goal) {
-        ++goals;
-        goal_steps += s.length;
-      }
+      tally.Add(s);
     }
   }
-  EvaluationResult r;
-  r.episodes = episodes;
-  r.mean_return = sum / episodes;
-  r.std_return = std::sqrt(std::max(0.0, sum_sq / episodes - r.mean_return * r.mean_return));
-  r.p_goal = static_cast<double>(goals) / episodes;
-  r.mean_steps_to_goal = goals ? goal_steps / goals : 0.0;
-  r.steps_to_goal_per_episode = goal_steps / episodes;
-  r.mean_length = length_sum / episodes;
+  EvaluationResult r = tally.Result();
   r.seconds = absl::ToDoubleSeconds(absl::Now() - start);
   return r;
 }

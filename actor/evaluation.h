@@ -5,6 +5,7 @@
 
 #include "absl/status/statusor.h"
 #include "actor/environment.h"
+#include "actor/policy_actor.h"
 #include "common/nets/policy.h"
 
 namespace mpdqn::actor {
@@ -20,6 +21,18 @@ struct EvaluationResult {
   double steps_to_goal_per_episode = 0.0;
   double mean_length = 0.0;
   double seconds = 0.0;
+};
+
+// The evaluation figures of a set of finished episodes (the paper's metrics, hfo.md §6.2).
+class EvaluationTally {
+ public:
+  void Add(const EpisodeSummary& s);
+  int episodes() const { return episodes_; }
+  EvaluationResult Result() const;  // `seconds` left 0
+
+ private:
+  int episodes_ = 0, goals_ = 0;
+  double sum_ = 0, sum_sq_ = 0, length_sum_ = 0, goal_steps_ = 0;
 };
 
 absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,

@@ -5,11 +5,32 @@
 #include <cmath>
 
 #include "actor/environment.h"
+#include "actor/evaluation.h"
 #include "actor/exploration.h"
 #include "actor/policy_actor.h"
 
 namespace mpdqn::actor {
 namespace {
+
+// The paper's evaluation metrics by hand (hfo.md §6.2): four episodes, two goals in 100 and 50
+// steps. P(goal) 2/4; steps to goal 75 per goal episode, 37.5 over all episodes (the MP-DQN
+// script's figure); returns 10, 0, 5, 5: mean 5, population std sqrt(12.5).
+TEST(EvaluationTally, PaperMetricsByHand) {
+  EvaluationTally t;
+  t.Add({10.0, 100, true});
+  t.Add({0.0, 20, false});
+  t.Add({5.0, 50, true});
+  t.Add({5.0, 30, false});
+  const EvaluationResult r = t.Result();
+  EXPECT_EQ(r.episodes, 4);
+  EXPECT_DOUBLE_EQ(r.p_goal, 0.5);
+  EXPECT_DOUBLE_EQ(r.mean_steps_to_goal, 75.0);
+  EXPECT_DOUBLE_EQ(r.steps_to_goal_per_episode, 37.5);
+  EXPECT_DOUBLE_EQ(r.mean_return, 5.0);
+  EXPECT_NEAR(r.std_return, std::sqrt(12.5), 1e-12);
+  EXPECT_DOUBLE_EQ(r.mean_length, 50.0);
+  EXPECT_EQ(EvaluationTally().Result().p_goal, 0.0);  // no episodes: zeros, no division
+}
 
 TEST(EpsilonSchedule, LinearThenFinal) {
   EpsilonSchedule e{1.0, 0.01, 1000};
