@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <unistd.h>
 
 #include "common/config_file.h"
@@ -41,17 +42,19 @@ OptionMap PlatformPreset() {
 TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
   nets::ConfigureTorchRuntime(1);
   OptionMap o = PlatformPreset();
-  o["episodes"] = "1500";
+  o["episodes"] = "3000";
   auto config = TrainerConfigFrom(o);
   ASSERT_TRUE(config.ok()) << config.status();
   auto trainer = Trainer::Create(*config, torch::kCPU).value();
   ASSERT_TRUE(trainer->Train(1e9, nullptr).ok());
   // Greedy, no exploration, 200 episodes on evaluation seeds. A uniformly random policy
   // scores 0.156 on Platform (mpdqn-rollout, 3000 episodes; standard error of a 200-episode
-  // mean ≈ 0.01); after these ~2 s of training the agent must score at least 0.3 (seed 3
-  // gives 0.35; the full preset reaches 0.99 after 2000 episodes).
+  // mean ≈ 0.01); after these few seconds of training the agent must score at least 0.3. The
+  // outcome is not bit-reproducible across runs (OpenBLAS), and 1500 episodes gave 0.25–0.35:
+  // 3000 episodes keep a margin (the full preset reaches 0.99 after 2000 episodes).
   auto eval = trainer->Evaluate(200);
   ASSERT_TRUE(eval.ok()) << eval.status();
+  std::cout << "greedy return after 3000 episodes: " << eval->mean_return << "\n";
   EXPECT_GT(eval->mean_return, 0.3);
   // The reference's ratio: one update per transition from the threshold on.
   const LearnerCore& core = trainer->core();
