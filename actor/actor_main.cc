@@ -380,11 +380,7 @@ absl::Status Run() {
     sc.auth_token = token;
     ASSIGN_OR_RETURN(StartedServer started, StartServer(sc, {&status_service}));
     status_server = std::move(started.server);
-    if (!absl::GetFlag(FLAGS_status_port_file).empty()) {
-      const std::string path = absl::GetFlag(FLAGS_status_port_file);
-      std::ofstream(path + ".tmp") << started.port << "\n";
-      std::rename((path + ".tmp").c_str(), path.c_str());
-    }
+    WritePortFile(absl::GetFlag(FLAGS_status_port_file), started.port);
   }
   ChannelConfig learner_channel{absl::GetFlag(FLAGS_learner), token};
   LatestPolicy latest;

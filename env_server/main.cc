@@ -1,5 +1,4 @@
 // mpdqn-env-server: hosts domain instances for actors over gRPC (EnvService).
-#include <fstream>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -68,14 +67,7 @@ int main(int argc, char** argv) {
                absl::StrJoin(mpdqn::domains::DomainRegistry::Global().ids(), ", "),
                config.limits.max_envs_per_session,
                server.auth_token.empty() ? "" : "; token required");
-  if (!absl::GetFlag(FLAGS_port_file).empty()) {
-    const std::string path = absl::GetFlag(FLAGS_port_file);
-    {
-      std::ofstream out(path + ".tmp");
-      out << started->port << "\n";
-    }
-    std::rename((path + ".tmp").c_str(), path.c_str());
-  }
+  mpdqn::WritePortFile(absl::GetFlag(FLAGS_port_file), started->port);
   const int sig = mpdqn::WaitForTerminationSignal();
   spdlog::info("signal {}: shutting down", sig);
   started->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));

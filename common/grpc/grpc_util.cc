@@ -1,5 +1,6 @@
 #include "common/grpc/grpc_util.h"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -100,6 +101,12 @@ absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
   }
   out.server->GetHealthCheckService()->SetServingStatus(true);
   return out;
+}
+
+void WritePortFile(const std::string& path, int port) {
+  if (path.empty()) return;
+  std::ofstream(path + ".tmp") << port << "\n";
+  std::rename((path + ".tmp").c_str(), path.c_str());
 }
 
 grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string& token) {

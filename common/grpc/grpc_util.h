@@ -48,6 +48,10 @@ struct StartedServer {
 absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
                                           const std::vector<grpc::Service*>& services);
 
+// Writes the bound `port` to `path` through a temp file and a rename, so a launcher polling the
+// file never reads it half written. Does nothing when `path` is empty.
+void WritePortFile(const std::string& path, int port);
+
 // Unauthenticated unless `token` is empty or the call carries "authorization: Bearer <token>".
 grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string& token);
 

@@ -80,11 +80,7 @@ absl::Status Run() {
   spdlog::info("mpdqn-learner: {} on {} ({}), device {}, listening on {}:{}",
                nets::AlgorithmName(config.core.agent.networks.algorithm), config.domain,
                absl::GetFlag(FLAGS_config), device.str(), server.address, started.port);
-  if (!absl::GetFlag(FLAGS_port_file).empty()) {
-    const std::string path = absl::GetFlag(FLAGS_port_file);
-    std::ofstream(path + ".tmp") << started.port << "\n";
-    std::rename((path + ".tmp").c_str(), path.c_str());
-  }
+  WritePortFile(absl::GetFlag(FLAGS_port_file), started.port);
 
   std::atomic<bool> done{false};
   std::thread metrics([&] {

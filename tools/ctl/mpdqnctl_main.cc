@@ -77,7 +77,7 @@ std::string EnvTable(const v1::EnvStatusResponse& s) {
 std::string ActorTable(const v1::ActorStatusResponse& s) {
   return absl::StrFormat(
       "actor %s%s, up %.0f s, %d envs on %s\n"
-      "  submitted      %d episodes, %d steps (%.0f/s)\n"
+      "  accepted       %d episodes, %d steps (%.0f/s)\n"
       "  dropped %d, rejected %d, sessions %d   policy version %d   ε %.4f\n"
       "  recent         return(100) %.4f   P(goal) %.3f\n",
       s.actor_id(), s.evaluation() ? " (eval)" : "", s.uptime_s(), s.num_envs(), s.env_server(),

@@ -21,14 +21,6 @@ double RoundSlow(double x) {
   return std::strtod(buf, nullptr);
 }
 
-// librcsc ServerParam::dashDirRate with side 0.4, back 0.6.
-double DashDirRate(double dir) {
-  const double rate = std::fabs(dir) > 90.0
-                          ? 0.6 - ((0.6 - 0.4) * (1.0 - (std::fabs(dir) - 90.0) / 90.0))
-                          : 0.4 + ((1.0 - 0.4) * (1.0 - std::fabs(dir) / 90.0));
-  return std::min(std::max(rate, 0.0), 1.0);
-}
-
 double Round3(double v) { return std::rint(v * 1000.0) * 0.001; }
 
 // librcsc AngleDeg::atan2_deg.
@@ -118,12 +110,11 @@ Command TranslateAction(const WorldModel& w, HfoAction action, float p0, float p
   *success = false;
   switch (action) {
     case HfoAction::kDash: {
-      double power = p0;
-      if (power < -100.01 || 100.01 < power) power = std::min(std::max(power, -100.0), 100.0);
       const double dir = 45.0 * std::rint(NormalizeAngleDeg(p1) / 45.0);
-      // conserve_dash_power: the stamina cut (librcsc's own player type has extra_stamina 0)
-      // and, when the dash would exceed the top speed, the power that just reaches it.
-      power = std::min(std::max(power, -100.0), 100.0);
+      // conserve_dash_power: power clamped to ±100, the stamina cut (librcsc's own player type
+      // has extra_stamina 0) and, when the dash would exceed the top speed, the power that just
+      // reaches it.
+      double power = std::min(std::max(static_cast<double>(p0), -100.0), 100.0);
       const bool back = power < 0.0;
       const double required = back ? power * -2.0 : power;
       if (w.stamina < required) power = back ? w.stamina * -0.5 : w.stamina;

@@ -144,6 +144,14 @@ const char* StatusName(Status status) {
   return "UNKNOWN";
 }
 
+double DashDirRate(double dir) {
+  const double rate =
+      std::fabs(dir) > 90.0
+          ? kBackDashRate - ((kBackDashRate - kSideDashRate) * (1.0 - (std::fabs(dir) - 90.0) / 90.0))
+          : kSideDashRate + ((1.0 - kSideDashRate) * (1.0 - std::fabs(dir) / 90.0));
+  return Clamp(rate, 0.0, 1.0);
+}
+
 double NormalizeAngleRad(double a) {
   if (std::fabs(a) > kTwoPi) a = std::fmod(a, kTwoPi);
   if (a < -kPi) a += kTwoPi;
@@ -186,12 +194,7 @@ void Server::Dash(double power, double dir) {
   need = std::min(need, s_.stamina + kExtraStamina);
   s_.stamina = std::max(0.0, s_.stamina - need);
   power = back ? need / -2.0 : need;
-  double rate = std::fabs(dir) > 90.0
-                    ? kBackDashRate - ((kBackDashRate - kSideDashRate) *
-                                       (1.0 - (std::fabs(dir) - 90.0) / 90.0))
-                    : kSideDashRate + ((1.0 - kSideDashRate) * (1.0 - std::fabs(dir) / 90.0));
-  rate = Clamp(rate, 0.0, 1.0);
-  const double eff = std::fabs(s_.effort * power * rate * kDashPowerRate);
+  const double eff = std::fabs(s_.effort * power * DashDirRate(dir) * kDashPowerRate);
   if (back) dir += 180.0;
   player_acc_ = Add(player_acc_, Polar(eff, NormalizeAngleRad(s_.body + dir * kDeg2Rad)));
 }
@@ -282,11 +285,9 @@ void Server::Move(Vec2* pos, Vec2* vel, Vec2* acc, double size, double decay, do
 
 void Server::Collisions() {
   const double min_dist = kBallSize + kPlayerSize;
-  bool ball_collided = false;
   for (int pass = 0; pass < 10; ++pass) {
     if (Dist2(s_.ball_pos, s_.player_pos) >= std::pow(min_dist, 2)) break;
     s_.collide_ball = true;
-    ball_collided = true;
     // Stadium::calcCollisionPos(ball, player) under play_on.
     const Vec2 a = s_.ball_pos, b = s_.player_pos;
     const Vec2 mid = Scale(Add(a, b), 1.0 / 2.0);
@@ -311,7 +312,7 @@ void Server::Collisions() {
     s_.ball_pos = apos;
     s_.player_pos = bpos;
   }
-  if (ball_collided) {
+  if (s_.collide_ball) {  // cleared at the start of every step
     s_.ball_vel = Scale(s_.ball_vel, -0.1);
     s_.player_vel = Scale(s_.player_vel, -0.1);
   }

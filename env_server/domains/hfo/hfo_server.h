@@ -118,6 +118,9 @@ class Server {
 };
 
 // Helpers shared with the client side.
+// Dash power rate for a dash direction in degrees (rcssserver Player::dash and librcsc
+// ServerParam::dashDirRate: side rate 0.4, back rate 0.6, clamped to [0, 1]).
+double DashDirRate(double dir);
 double NormalizeAngleRad(double a);  // rcssserver normalize_angle: (-π, π]
 double NormalizeAngleDeg(double a);  // librcsc AngleDeg::normalize_angle: [-180, 180]
 
