@@ -11,7 +11,8 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libtorch-dev libabsl-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
-  libopenblas0-pthread  # optimised BLAS for LibTorch (replaces the reference BLAS)
+  libblas-dev           # BLAS headers and link library for the dense kernels
+  libopenblas0-pthread  # optimised BLAS for LibTorch and the kernels (replaces the reference BLAS)
 )
 
 missing=()

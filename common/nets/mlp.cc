@@ -41,6 +41,33 @@ MlpImpl::MlpImpl(const MlpConfig& config) : config_(config) {
   out_features_ = in;
 }
 
+dense::Layer DenseLayer(const torch::nn::LinearImpl& layer) {
+  const torch::Tensor& w = layer.weight;
+  const torch::Tensor& b = layer.bias;
+  MPDQN_CHECK(w.device().is_cpu() && w.scalar_type() == torch::kFloat32 && w.is_contiguous() &&
+              b.is_contiguous());
+  dense::Layer d;
+  d.w = w.data_ptr<float>();
+  d.b = b.data_ptr<float>();
+  if (w.grad().defined() && b.grad().defined()) {
+    d.dw = w.grad().data_ptr<float>();
+    d.db = b.grad().data_ptr<float>();
+  }
+  d.in = w.size(1);
+  d.out = w.size(0);
+  return d;
+}
+
+dense::Mlp MlpImpl::Dense() {
+  dense::Mlp m;
+  for (size_t i = 0; i < layers_->size(); ++i) {
+    m.layers.push_back(DenseLayer(*layers_[i]->as<torch::nn::Linear>()));
+  }
+  m.activation = config_.activation;
+  m.activate_last = config_.output_size == 0;
+  return m;
+}
+
 torch::Tensor MlpImpl::forward(torch::Tensor x) {
   const size_t hidden = config_.hidden.size();
   for (size_t i = 0; i < layers_->size(); ++i) {
@@ -69,6 +96,16 @@ ParamActorImpl::ParamActorImpl(const ParamActorConfig& config)
 torch::Tensor ParamActorImpl::forward(torch::Tensor state) {
   torch::Tensor x = output_->forward(trunk_->forward(state));
   return x + passthrough_->forward(state);
+}
+
+dense::ParamActor ParamActorImpl::Dense() {
+  dense::ParamActor a;
+  a.mlp = trunk_->Dense();
+  a.mlp.layers.push_back(DenseLayer(*output_));
+  a.mlp.activate_last = false;
+  a.passthrough = DenseLayer(*passthrough_);
+  a.passthrough.dw = a.passthrough.db = nullptr;
+  return a;
 }
 
 void ParamActorImpl::SetPassthrough(const torch::Tensor& weight, const torch::Tensor& bias) {

@@ -11,9 +11,9 @@
 
 #include <vector>
 
-namespace mpdqn::nets {
+#include "common/nets/dense.h"
 
-enum class Activation { kReLU, kLeakyReLU };  // leaky slope 0.01
+namespace mpdqn::nets {
 
 // How an output layer's weights start: N(0, std²) when std > 0, zeros when std == 0, and
 // PyTorch's default Linear init (U(±1/√fan_in)) when std < 0. Output biases start at 0;
@@ -33,6 +33,8 @@ class MlpImpl : public torch::nn::Module {
   explicit MlpImpl(const MlpConfig& config);
   torch::Tensor forward(torch::Tensor x);
   int64_t out_features() const { return out_features_; }
+  // A view of the layers for the dense kernels (CPU float32; gradients where defined).
+  dense::Mlp Dense();
 
  private:
   MlpConfig config_;
@@ -40,6 +42,9 @@ class MlpImpl : public torch::nn::Module {
   int64_t out_features_;
 };
 TORCH_MODULE(Mlp);
+
+// A view of one Linear layer for the dense kernels.
+dense::Layer DenseLayer(const torch::nn::LinearImpl& layer);
 
 // Initialises an output layer as MlpConfig::output_init_std describes.
 void InitOutputLayer(torch::nn::Linear& layer, double std);
@@ -61,6 +66,7 @@ class ParamActorImpl : public torch::nn::Module {
   // weight [P, S], bias [P].
   void SetPassthrough(const torch::Tensor& weight, const torch::Tensor& bias);
   const ParamActorConfig& config() const { return config_; }
+  dense::ParamActor Dense();
 
  private:
   ParamActorConfig config_;

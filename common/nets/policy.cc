@@ -1,5 +1,6 @@
 #include "common/nets/policy.h"
 
+#include <algorithm>
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
@@ -97,6 +98,27 @@ PolicyNetworksImpl::PolicyNetworksImpl(const NetworkConfig& c) : config_(c) {
 GreedyActions PolicyNetworksImpl::Act(const torch::Tensor& states) {
   torch::NoGradGuard no_grad;
   GreedyActions out;
+  if (IsPdqnFamily(config_.algorithm) && states.device().is_cpu() &&
+      states.scalar_type() == torch::kFloat32 && param_actor_->parameters()[0].device().is_cpu()) {
+    // The dense kernels: one pass of plain matrix products, no per-op dispatch.
+    const torch::Tensor s = states.contiguous();
+    const int64_t n = s.size(0), k_count = config_.num_actions();
+    out.params = torch::empty({n, config_.param_size()});
+    out.values = torch::empty({n, k_count});
+    dense::MlpTape actor_tape;
+    dense::QTape q_tape;
+    dense::ActorForward(param_actor_->Dense(), s.data_ptr<float>(), n, &actor_tape,
+                        out.params.data_ptr<float>());
+    dense::QForward(q_->Dense(), s.data_ptr<float>(), out.params.data_ptr<float>(), n, &q_tape,
+                    out.values.data_ptr<float>());
+    out.actions = torch::empty({n}, torch::kInt64);
+    const float* v = out.values.data_ptr<float>();
+    int64_t* a = out.actions.data_ptr<int64_t>();
+    for (int64_t i = 0; i < n; ++i) {
+      a[i] = std::max_element(v + i * k_count, v + (i + 1) * k_count) - (v + i * k_count);
+    }
+    return out;
+  }
   if (IsPdqnFamily(config_.algorithm)) {
     out.params = param_actor_->forward(states);
     out.values = q_->forward(states, out.params);

@@ -27,6 +27,15 @@ std::vector<int64_t> QNetworkConfig::offsets() const {
 
 namespace {
 
+dense::QNet DenseQNet(const QNetworkConfig& c, std::vector<dense::Mlp> nets) {
+  dense::QNet q;
+  q.head = c.head;
+  q.state_size = c.state_size;
+  q.param_sizes = c.param_sizes;
+  q.nets = std::move(nets);
+  return q;
+}
+
 MlpConfig JointMlp(const QNetworkConfig& c) {
   return MlpConfig{c.state_size + c.param_size(), c.hidden, c.num_actions(), c.activation,
                    c.output_init_std};
@@ -40,6 +49,7 @@ class SinglePassQNetwork final : public QNetwork {
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& params) override {
     return mlp_->forward(torch::cat({state, params}, 1));
   }
+  dense::QNet Dense() override { return DenseQNet(config_, {mlp_->Dense()}); }
 
  private:
   Mlp mlp_;
@@ -64,6 +74,7 @@ class MultiPassQNetwork final : public QNetwork {
     // Q[:, a] = all[aB + i, a]: the diagonal of the [K, B, K] view.
     return all.view({k, b, k}).diagonal(0, 0, 2);
   }
+  dense::QNet Dense() override { return DenseQNet(config_, {mlp_->Dense()}); }
 
  private:
   Mlp mlp_;
@@ -86,6 +97,11 @@ class SplitQNetwork final : public QNetwork {
       q.push_back(nets_[a]->as<Mlp>()->forward(in));
     }
     return torch::cat(q, 1);
+  }
+  dense::QNet Dense() override {
+    std::vector<dense::Mlp> nets;
+    for (size_t a = 0; a < nets_->size(); ++a) nets.push_back(nets_[a]->as<Mlp>()->Dense());
+    return DenseQNet(config_, std::move(nets));
   }
 
  private:

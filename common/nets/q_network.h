@@ -16,7 +16,6 @@
 
 namespace mpdqn::nets {
 
-enum class QHead { kSinglePass, kMultiPass, kSplit };
 const char* QHeadName(QHead head);
 
 struct QNetworkConfig {
@@ -37,6 +36,8 @@ class QNetwork : public torch::nn::Module {
   // state [B, S], params [B, P] → Q [B, K].
   virtual torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& params) = 0;
   const QNetworkConfig& config() const { return config_; }
+  // A view of the weights (and gradients) for the dense kernels; the same head.
+  virtual dense::QNet Dense() = 0;
 
  protected:
   explicit QNetwork(QNetworkConfig config) : config_(std::move(config)) {}

@@ -1,6 +1,7 @@
 #include "learner/agents/agent.h"
 
 #include <torch/serialize.h>
+#include <torch/utils.h>
 
 #include "absl/strings/str_cat.h"
 #include "common/status.h"
@@ -44,6 +45,9 @@ absl::Status AgentConfig::Validate() const {
 Agent::Agent(const AgentConfig& config, torch::Device device, uint64_t seed)
     : config_(config), device_(device), rng_(seed) {
   MPDQN_CHECK_OK(config.Validate());
+  // The networks' initial weights come from LibTorch's global generator: seed it here, so
+  // that an agent is a function of its seed whoever builds it.
+  torch::manual_seed(seed);
   online_ = nets::PolicyNetworks(config.networks);
   target_ = nets::PolicyNetworks(config.networks);
   online_->to(device_);

@@ -38,6 +38,9 @@ struct AgentConfig {
   bool indexed = false;
   bool zero_index_gradients = false;
   bool inverting_gradients = true;  // the reference always inverts (its flag is ignored)
+  // P-DQN family on the CPU: run the update with the dense kernels (common/nets/dense.h)
+  // instead of LibTorch autograd. Same maths; the autograd path serves CUDA and tests.
+  bool dense_kernels = true;
   absl::Status Validate() const;
 };
 

@@ -3,14 +3,29 @@
 #include <torch/autograd.h>
 #include <torch/nn/functional/loss.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status.h"
 
 namespace mpdqn::learner {
 namespace {
 void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
   TraceTensor(trace, key, t);
+}
+
+// A traced copy of a dense buffer (no-op without a trace).
+void Trace(UpdateTrace* trace, const std::string& key, const std::vector<float>& v,
+           std::vector<int64_t> shape) {
+  if (trace) {
+    trace->values[key] =
+        torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+  }
+}
+
+void TraceScalar(UpdateTrace* trace, const std::string& key, double v) {
+  if (trace) trace->values[key] = torch::tensor(static_cast<float>(v));
 }
 }  // namespace
 
@@ -58,7 +73,12 @@ torch::Tensor PdqnAgent::LossWeights(const torch::Tensor& actions, UpdateTrace* 
   return torch::tensor(wf).to(device_);
 }
 
-UpdateStats PdqnAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
+UpdateStats PdqnAgent::Update(const Batch& batch, UpdateTrace* trace) {
+  if (device_.is_cpu() && config_.dense_kernels) return UpdateDense(batch, trace);
+  return UpdateAutograd(batch, trace);
+}
+
+UpdateStats PdqnAgent::UpdateAutograd(const Batch& cpu_batch, UpdateTrace* trace) {
   const Batch b = cpu_batch.To(device_);
   nets::QNetwork& q = online_->q();
   nets::ParamActor& actor = online_->param_actor();
@@ -131,6 +151,148 @@ UpdateStats PdqnAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   stats.actor_grad_norm = actor_net_.ClipAndStep(config_.clip_grad, trace, "actor_step");
   stats.actor_objective = objective.item<double>();
   Trace(trace, "actor_step.surrogate_loss", out.sum());
+
+  // (c) Soft target updates.
+  q_net_.SoftUpdate();
+  actor_net_.SoftUpdate();
+  ++updates_;
+  return stats;
+}
+
+// The update above, step for step, on the dense kernels: same expressions in float32 (the
+// order of a few sums differs, within the parity tolerances), same traces.
+UpdateStats PdqnAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
+  namespace dense = nets::dense;
+  const int64_t n = batch.size(), k_count = config_.networks.num_actions();
+  const int64_t p = config_.networks.param_size();
+  const torch::Tensor states = batch.states.contiguous(), next_states = batch.next_states.contiguous();
+  const torch::Tensor params = batch.params.contiguous(), rewards = batch.rewards.contiguous();
+  const torch::Tensor terminals = batch.terminals.contiguous(), returns = batch.returns.contiguous();
+  const torch::Tensor actions = batch.actions.to(torch::kInt64).contiguous();
+  const float* s = states.data_ptr<float>();
+  const float* ns = next_states.data_ptr<float>();
+  const int64_t* a = actions.data_ptr<int64_t>();
+  for (int64_t i = 0; i < n; ++i) MPDQN_CHECK(a[i] >= 0 && a[i] < k_count);
+  DenseScratch& w = dense_;
+  auto sized = [](std::vector<float>& v, int64_t size) -> float* {
+    v.assign(static_cast<size_t>(size), 0.0f);
+    return v.data();
+  };
+  dense::QNet q = online_->q().Dense();
+  dense::ParamActor actor = online_->param_actor()->Dense();
+  UpdateStats stats;
+
+  // (a) Q-network step.
+  {
+    const dense::QNet q_target = target_->q().Dense();
+    const dense::ParamActor actor_target = target_->param_actor()->Dense();
+    float* next_x = sized(w.next_x, n * p);
+    float* next_q = sized(w.next_q, n * k_count);
+    dense::ActorForward(actor_target, ns, n, &w.actor_tape, next_x);
+    dense::QForward(q_target, ns, next_x, n, &w.q_tape, next_q);
+  }
+  std::vector<float> q_prime(n), off_policy(n);
+  float* target = sized(w.target, n);
+  const float* r = rewards.data_ptr<float>();
+  const float* d = terminals.data_ptr<float>();
+  const float* g = returns.data_ptr<float>();
+  const float gamma = static_cast<float>(config_.gamma);
+  const float beta = static_cast<float>(config_.beta);
+  const float one_minus_beta = static_cast<float>(1.0 - config_.beta);
+  for (int64_t i = 0; i < n; ++i) {
+    const float* row = w.next_q.data() + i * k_count;
+    q_prime[i] = *std::max_element(row, row + k_count);
+    off_policy[i] = r[i] + (1.0f - d[i]) * gamma * q_prime[i];
+    target[i] = config_.beta > 0.0 ? beta * g[i] + one_minus_beta * off_policy[i] : off_policy[i];
+  }
+  Trace(trace, "q_step.next_action_parameters", w.next_x, {n, p});
+  Trace(trace, "q_step.next_q", w.next_q, {n, k_count});
+  Trace(trace, "q_step.q_prime", q_prime, {n});
+  Trace(trace, "q_step.off_policy_target", off_policy, {n});
+  Trace(trace, "q_step.target", w.target, {n});
+  if (config_.beta > 0.0) Trace(trace, "q_step.n_step_returns", returns);
+
+  float* q_values = sized(w.q_values, n * k_count);
+  dense::QForward(q, s, params.data_ptr<float>(), n, &w.q_tape, q_values);
+  std::vector<float> q_taken(n);
+  float* dq = sized(w.dq, n * k_count);
+  double loss = 0.0;
+  const float mse_scale = static_cast<float>(2.0 / n);
+  for (int64_t i = 0; i < n; ++i) {
+    q_taken[i] = q_values[i * k_count + a[i]];
+    const float diff = q_taken[i] - target[i];
+    loss += static_cast<double>(diff) * diff;
+    dq[i * k_count + a[i]] = mse_scale * diff;
+  }
+  loss /= n;
+  q_net_.ZeroGrad();
+  dense::QBackward(q, s, params.data_ptr<float>(), n, dq, &w.q_tape, nullptr, true);
+  stats.q_grad_norm = q_net_.ClipAndStep(config_.clip_grad, trace, "q_step");
+  stats.q_loss = loss;
+  Trace(trace, "q_step.q_values", w.q_values, {n, k_count});
+  Trace(trace, "q_step.q_taken", q_taken, {n});
+  TraceScalar(trace, "q_step.loss", loss);
+
+  // (b) Parameter-actor step through the updated Q-network.
+  float* x = sized(w.x, n * p);
+  dense::ActorForward(actor, s, n, &w.actor_tape, x);
+  float* q_hat = sized(w.q_hat, n * k_count);
+  dense::QForward(q, s, x, n, &w.q_tape, q_hat);
+  // ∂J/∂Q[i, k] = c_k / n, c_k the weight of Q_k in J (every k, or only the taken one).
+  std::vector<float> c(k_count, 1.0f);
+  const torch::Tensor weights = LossWeights(batch.actions, trace);
+  if (weights.defined()) {
+    const torch::Tensor wc = weights.to(torch::kCPU).contiguous();
+    for (int64_t k = 0; k < k_count; ++k) c[k] = wc.data_ptr<float>()[k];
+    Trace(trace, "actor_step.loss_weights", weights);
+  } else if (config_.weighting == ParamLossWeighting::kAverage) {
+    for (float& v : c) v = static_cast<float>(1.0 / k_count);
+  }
+  const float inv_n = static_cast<float>(1.0 / n);
+  double objective = 0.0;
+  float* dq_hat = sized(w.dq, n * k_count);
+  for (int64_t i = 0; i < n; ++i) {
+    for (int64_t k = 0; k < k_count; ++k) {
+      if (config_.indexed && k != a[i]) continue;
+      objective += static_cast<double>(c[k]) * q_hat[i * k_count + k];
+      dq_hat[i * k_count + k] = c[k] * inv_n;
+    }
+  }
+  objective /= n;
+  float* delta = sized(w.delta, n * p);
+  dense::QBackward(q, s, x, n, dq_hat, &w.q_tape, delta, false);
+  Trace(trace, "actor_step.action_parameters", w.x, {n, p});
+  Trace(trace, "actor_step.q", w.q_hat, {n, k_count});
+  TraceScalar(trace, "actor_step.J", objective);
+  Trace(trace, "actor_step.delta_a", w.delta, {n, p});
+  if (config_.inverting_gradients) {  // bounds (−1, 1), as InvertGradients
+    for (int64_t i = 0; i < n * p; ++i) {
+      delta[i] = delta[i] > 0.0f ? delta[i] * ((1.0f - x[i]) / 2.0f)
+                                 : delta[i] * ((x[i] - -1.0f) / 2.0f);
+    }
+  }
+  Trace(trace, "actor_step.delta_a_inverted", w.delta, {n, p});
+  if (config_.zero_index_gradients) {
+    const int64_t* owner = block_of_param_.data_ptr<int64_t>();
+    for (int64_t i = 0; i < n; ++i) {
+      for (int64_t j = 0; j < p; ++j) {
+        if (owner[j] != a[i]) delta[i * p + j] = 0.0f;
+      }
+    }
+  }
+  Trace(trace, "actor_step.delta_a_final", w.delta, {n, p});
+  // The surrogate −δ·x: its gradient with respect to x is −δ.
+  float* dout = sized(w.dout, n * p);
+  double surrogate = 0.0;
+  for (int64_t i = 0; i < n * p; ++i) {
+    dout[i] = -delta[i];
+    surrogate += static_cast<double>(dout[i]) * x[i];
+  }
+  actor_net_.ZeroGrad();
+  dense::ActorBackward(actor, s, n, dout, &w.actor_tape);
+  stats.actor_grad_norm = actor_net_.ClipAndStep(config_.clip_grad, trace, "actor_step");
+  stats.actor_objective = objective;
+  TraceScalar(trace, "actor_step.surrogate_loss", surrogate);
 
   // (c) Soft target updates.
   q_net_.SoftUpdate();

@@ -3,7 +3,7 @@ add_executable(agent_parity_test agent_parity_test.cc)
 target_link_libraries(agent_parity_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
 gtest_discover_tests(agent_parity_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
-add_executable(learner_test nets_test.cc replay_test.cc)
+add_executable(learner_test nets_test.cc replay_test.cc dense_test.cc)
 target_link_libraries(learner_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 120)
 

@@ -50,8 +50,9 @@ TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
   // Greedy, no exploration, 200 episodes on evaluation seeds. A uniformly random policy
   // scores 0.156 on Platform (mpdqn-rollout, 3000 episodes; standard error of a 200-episode
   // mean ≈ 0.01); after these few seconds of training the agent must score at least 0.3. The
-  // outcome is not bit-reproducible across runs (OpenBLAS), and 1500 episodes gave 0.25–0.35:
-  // 3000 episodes keep a margin (the full preset reaches 0.99 after 2000 episodes).
+  // run is deterministic from its seed: this preset at 3000 episodes scored 0.774, 0.211,
+  // 0.525, 0.838 and 1.000 for seeds 1–5 (mpdqn-train, same evaluation), so the test's seed 3
+  // is a typical one, not the best; the full preset reaches 0.99 after 2000 episodes.
   auto eval = trainer->Evaluate(200);
   ASSERT_TRUE(eval.ok()) << eval.status();
   std::cout << "greedy return after 3000 episodes: " << eval->mean_return << "\n";

@@ -44,12 +44,13 @@ Preset PresetFor(const std::string& domain, nets::Algorithm a) {
 }
 
 void BM_Update(benchmark::State& state, Shape shape, nets::Algorithm algorithm,
-               torch::Device device) {
+               torch::Device device, bool dense_kernels) {
   const Preset p = PresetFor(shape.domain, algorithm);
   learner::LearnerCoreConfig c;
   c.agent.networks = nets::NetworkConfig{algorithm, shape.state_size, shape.param_sizes,
                                          p.q_hidden, p.actor_hidden, p.activation, p.activation};
   c.agent.batch_size = p.batch;
+  c.agent.dense_kernels = dense_kernels;
   c.agent.beta = std::string(shape.domain) == "hfo" ? 0.25 : 0.0;
   c.replay.capacity = 4096;
   c.replay.observation_size = static_cast<int32_t>(shape.state_size);
@@ -101,10 +102,16 @@ int main(int argc, char** argv) {
   for (const auto& device : devices) {
     for (const auto& s : shapes) {
       for (Algorithm a : {Algorithm::kPdqn, Algorithm::kMpdqn, Algorithm::kSpdqn, Algorithm::kPaddpg}) {
-        const std::string name = absl::StrCat("Update/", s.domain, "/", mpdqn::nets::AlgorithmName(a),
-                                              "/", device.is_cuda() ? "cuda" : "cpu");
-        benchmark::RegisterBenchmark(name.c_str(), mpdqn::BM_Update, s, a, device)
-            ->Unit(benchmark::kMillisecond);
+        // P-DQN family on the CPU: the dense kernels (default) and, for comparison, autograd.
+        const bool has_dense = a != Algorithm::kPaddpg && device.is_cpu();
+        for (bool dense : {true, false}) {
+          if (dense && !has_dense) continue;
+          const std::string name =
+              absl::StrCat("Update/", s.domain, "/", mpdqn::nets::AlgorithmName(a), "/",
+                           device.is_cuda() ? "cuda" : "cpu", dense ? "" : (has_dense ? "/autograd" : ""));
+          benchmark::RegisterBenchmark(name.c_str(), mpdqn::BM_Update, s, a, device, dense)
+              ->Unit(benchmark::kMillisecond);
+        }
       }
     }
   }
