@@ -62,6 +62,31 @@ TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
   EXPECT_EQ(core.updates(), core.transitions_inserted() - 200 + 1);
 }
 
+// Same seed, same run: two trainers end with bit-identical weights (and a different seed
+// does not).
+TEST(Trainer, IsDeterministicFromItsSeed) {
+  nets::ConfigureTorchRuntime(1);
+  auto final_weights = [](const char* seed) {
+    OptionMap o = PlatformPreset();
+    o["episodes"] = "400";
+    o["seed"] = seed;
+    auto trainer = Trainer::Create(TrainerConfigFrom(o).value(), torch::kCPU).value();
+    EXPECT_TRUE(trainer->Train(1e9, nullptr).ok());
+    EXPECT_GT(trainer->core().updates(), 500);
+    std::vector<torch::Tensor> w;
+    for (const auto& p : trainer->core().agent().online()->parameters()) w.push_back(p.detach().clone());
+    return w;
+  };
+  const auto a = final_weights("7"), b = final_weights("7"), c = final_weights("8");
+  ASSERT_EQ(a.size(), b.size());
+  bool all_equal_c = true;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(torch::equal(a[i], b[i])) << "parameter " << i;
+    all_equal_c = all_equal_c && torch::equal(a[i], c[i]);
+  }
+  EXPECT_FALSE(all_equal_c);
+}
+
 TEST(LearnerCore, RateLimiterFollowsTheUpdateToDataRatio) {
   OptionMap o = PlatformPreset();
   o["updates_per_transition"] = "0.25";
