@@ -49,7 +49,8 @@ ABSL_FLAG(std::string, summary_file, "", "On exit, write a JSON summary (episode
 ABSL_FLAG(int, status_port, -1, "Serve ActorService.GetStatus on this loopback port (0 = any, -1 = off).");
 ABSL_FLAG(std::string, status_port_file, "", "Write the status port here once serving.");
 ABSL_FLAG(int, submit_window, 4,
-          "Episodes written to the learner before waiting for their acknowledgements.");
+          "Requests written to the learner before waiting for their acknowledgements (each "
+          "request carries the episodes that ended in one vector step).");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
 namespace mpdqn {
@@ -147,14 +148,20 @@ class EpisodeSink {
         stream_id_(std::random_device{}() | (uint64_t{std::random_device{}()} << 32) | 1) {}
   ~EpisodeSink() { Reset(); }
 
-  // Queues one episode of `steps` steps. Returns false only when stopping.
-  bool Submit(const v1::EpisodeData& episode, int64_t steps) {
-    Pending p;
+  // Adds one finished episode of `steps` steps to the request being built.
+  void Add(const v1::EpisodeData& episode, int64_t steps) {
+    *batch_.request.add_episodes() = episode;
+    batch_.steps += steps;
+  }
+  // Queues the request built so far (if it holds any episode) and writes it, waiting while
+  // `window` requests are unacknowledged. Returns false only when stopping.
+  bool Send() {
+    if (batch_.request.episodes().empty()) return true;
+    Pending p = std::move(batch_);
+    batch_ = Pending();
     p.request.set_actor_id(actor_id_);
     p.request.set_evaluation(eval_);
     p.request.set_stream_id(stream_id_);
-    *p.request.mutable_episode() = episode;
-    p.steps = steps;
     {
       absl::MutexLock lock(&mu_);
       p.request.set_sequence(++sequence_);
@@ -162,12 +169,15 @@ class EpisodeSink {
     }
     return Drain(window_ - 1, absl::InfiniteFuture(), true);
   }
-  // Waits until every queued episode is acknowledged (also after a stop signal); false at
+  // Waits until every queued request is acknowledged (also after a stop signal); false at
   // `deadline`.
   bool Flush(absl::Time deadline) { return Drain(0, deadline, false); }
+  // Episodes written (or queued) but not acknowledged.
   size_t unacknowledged() {
     absl::MutexLock lock(&mu_);
-    return pending_.size();
+    size_t n = 0;
+    for (const Pending& p : pending_) n += p.request.episodes_size();
+    return n;
   }
 
   uint64_t rejected() {
@@ -186,7 +196,7 @@ class EpisodeSink {
     int64_t steps = 0;
   };
 
-  // Writes what is queued and waits until at most `max_pending` episodes are unacknowledged,
+  // Writes what is queued and waits until at most `max_pending` requests are unacknowledged,
   // reconnecting (and rewriting the unacknowledged ones) whenever the stream breaks.
   bool Drain(size_t max_pending, absl::Time deadline, bool stop_on_signal) {
     while (!(stop_on_signal && g_stop)) {
@@ -216,7 +226,7 @@ class EpisodeSink {
     return false;
   }
 
-  // Writes every queued episode this stream has not carried yet; false if the stream broke.
+  // Writes every queued request this stream has not carried yet; false if the stream broke.
   bool WriteQueued() {
     while (true) {
       v1::SubmitEpisodesRequest request;
@@ -236,14 +246,14 @@ class EpisodeSink {
     v1::SubmitEpisodesResponse response;
     while (stream->Read(&response)) {
       absl::MutexLock lock(&mu_);
-      // Acknowledgements come in the order the episodes were written.
+      // Acknowledgements come in the order the requests were written.
       while (!pending_.empty() && pending_.front().request.sequence() <= response.sequence()) {
         Pending p = std::move(pending_.front());
         pending_.pop_front();
         --written_;
         if (p.request.sequence() != response.sequence()) continue;
         if (response.accepted()) {
-          ++accepted_episodes_;
+          accepted_episodes_ += p.request.episodes_size();
           accepted_steps_ += p.steps;
         } else if (response.error().code() ==
                    static_cast<int>(absl::StatusCode::kDeadlineExceeded)) {
@@ -251,8 +261,9 @@ class EpisodeSink {
           p.request.set_sequence(++sequence_);
           pending_.push_back(std::move(p));
         } else {
-          ++rejected_;
-          spdlog::warn("learner rejected an episode: {}", response.error().message());
+          rejected_ += p.request.episodes_size();
+          spdlog::warn("learner rejected {} episodes: {}", p.request.episodes_size(),
+                       response.error().message());
         }
       }
     }
@@ -297,6 +308,7 @@ class EpisodeSink {
   std::unique_ptr<grpc::ClientReaderWriter<v1::SubmitEpisodesRequest, v1::SubmitEpisodesResponse>>
       stream_;
   std::thread reader_;
+  Pending batch_;  // the request being built (the caller's thread only)
   absl::Mutex mu_;
   uint64_t sequence_ ABSL_GUARDED_BY(mu_) = 0;
   std::deque<Pending> pending_ ABSL_GUARDED_BY(mu_);
@@ -485,7 +497,7 @@ absl::Status Run() {
         EpisodeToProto(finished[i], &data);
         data.set_goal_scored(summaries[i].second.goal);
         data.set_policy_version(applied_version);
-        if (!sink.Submit(data, finished[i].length())) break;
+        sink.Add(data, finished[i].length());
         ++episodes;
         steps += finished[i].length();
         return_sum += summaries[i].second.episode_return;
@@ -503,13 +515,17 @@ absl::Status Run() {
           if (figures.recent.size() > 100) figures.recent.pop_front();
         }
         if (eval && episodes % absl::GetFlag(FLAGS_eval_round) == 0) {
+          if (!sink.Send()) break;
           for (double t = 0; t < absl::GetFlag(FLAGS_eval_pause_s) && !g_stop; t += 0.1) {
             absl::SleepFor(absl::Milliseconds(100));
           }
         }
       }
+      // The episodes that ended in this vector step travel in one request.
+      if (!sink.Send()) break;
     }
   }
+  sink.Send();  // anything built before a stop or a broken session
   // Wait for the acknowledgements of what is written (briefly after a stop signal).
   if (!sink.Flush(absl::Now() + (g_stop ? absl::Seconds(5) : absl::Seconds(120)))) {
     spdlog::warn("{}: {} episodes were written but not acknowledged by the learner", actor_id,

@@ -114,22 +114,34 @@ void Learner::CountError(const std::string& kind) {
   ++errors_[kind];
 }
 
-absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData& data,
+absl::Status Learner::Submit(const std::string& actor_id,
+                             const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
                              bool evaluation, absl::Duration max_wait, uint64_t stream_id,
                              uint64_t sequence) {
-  const Episode episode = EpisodeFromProto(data);
-  if (absl::Status s = episode.Validate(); !s.ok()) {
+  if (data.empty() || data.size() > kMaxEpisodesPerRequest) {
     CountError("invalid_episode");
-    return s;
+    return absl::InvalidArgumentError(absl::StrCat("a request carries 1 to ",
+                                                   kMaxEpisodesPerRequest, " episodes, got ",
+                                                   data.size()));
   }
+  std::vector<Episode> episodes;
+  episodes.reserve(data.size());
   const ReplayConfig& rc = config_.core.replay;
-  if (episode.observation_size != rc.observation_size ||
-      episode.parameter_size != rc.parameter_size || episode.score_size != rc.score_size) {
-    CountError("episode_shape_mismatch");
-    return absl::InvalidArgumentError(absl::StrCat(
-        "episode shape (obs ", episode.observation_size, ", params ", episode.parameter_size,
-        ", scores ", episode.score_size, ") does not match the learner's domain (",
-        rc.observation_size, ", ", rc.parameter_size, ", ", rc.score_size, ")"));
+  for (const v1::EpisodeData& d : data) {
+    episodes.push_back(EpisodeFromProto(d));
+    const Episode& episode = episodes.back();
+    if (absl::Status s = episode.Validate(); !s.ok()) {
+      CountError("invalid_episode");
+      return s;
+    }
+    if (episode.observation_size != rc.observation_size ||
+        episode.parameter_size != rc.parameter_size || episode.score_size != rc.score_size) {
+      CountError("episode_shape_mismatch");
+      return absl::InvalidArgumentError(absl::StrCat(
+          "episode shape (obs ", episode.observation_size, ", params ", episode.parameter_size,
+          ", scores ", episode.score_size, ") does not match the learner's domain (",
+          rc.observation_size, ", ", rc.parameter_size, ", ", rc.score_size, ")"));
+    }
   }
   if (!evaluation) {
     ++waiting_submissions_;
@@ -147,36 +159,40 @@ absl::Status Learner::Submit(const std::string& actor_id, const v1::EpisodeData&
     if (stream_id != 0) {
       auto& [known_stream, known_sequence] = accepted_sequence_[actor_id];
       if (known_stream == stream_id && sequence <= known_sequence) {
-        spdlog::debug("{}: episode {} was stored before (resent after a reconnect)", actor_id,
+        spdlog::debug("{}: request {} was stored before (resent after a reconnect)", actor_id,
                       sequence);
         return absl::OkStatus();  // accepted before; its acknowledgement was lost
       }
-      RETURN_IF_ERROR(core_->InsertEpisode(episode));
-      known_stream = stream_id;
-      known_sequence = sequence;
-    } else {
-      RETURN_IF_ERROR(core_->InsertEpisode(episode));
     }
+    // Validated above, so every insert succeeds (all or none is stored).
+    for (const Episode& episode : episodes) RETURN_IF_ERROR(core_->InsertEpisode(episode));
+    if (stream_id != 0) accepted_sequence_[actor_id] = {stream_id, sequence};
     RefreshFigures();
-    ++global_episodes_;
-    episodes_rate_.Add(1);
-    steps_rate_.Add(episode.length());
+    int64_t steps = 0;
+    for (const Episode& episode : episodes) steps += episode.length();
+    global_episodes_ += static_cast<uint64_t>(episodes.size());
+    episodes_rate_.Add(episodes.size());
+    steps_rate_.Add(static_cast<uint64_t>(steps));
   }
   absl::MutexLock lock(&stats_mu_);
   ActorInfo& a = actors_[actor_id];
   a.last_seen = absl::Now();
-  a.episodes += 1;
-  a.steps += episode.length();
-  a.last_version = data.policy_version();
   a.evaluation = evaluation;
-  if (evaluation) {
-    ++eval_episodes_;
-    recent_eval_.emplace_back(episode.undiscounted_return(), data.goal_scored(), episode.length());
-    if (recent_eval_.size() > 100) recent_eval_.pop_front();
-  } else {
-    steps_received_ += episode.length();
-    recent_train_.emplace_back(episode.undiscounted_return(), data.goal_scored());
-    if (recent_train_.size() > 100) recent_train_.pop_front();
+  for (int i = 0; i < data.size(); ++i) {
+    const Episode& episode = episodes[i];
+    a.episodes += 1;
+    a.steps += episode.length();
+    a.last_version = data[i].policy_version();
+    if (evaluation) {
+      ++eval_episodes_;
+      recent_eval_.emplace_back(episode.undiscounted_return(), data[i].goal_scored(),
+                                episode.length());
+      if (recent_eval_.size() > 100) recent_eval_.pop_front();
+    } else {
+      steps_received_ += episode.length();
+      recent_train_.emplace_back(episode.undiscounted_return(), data[i].goal_scored());
+      if (recent_train_.size() > 100) recent_train_.pop_front();
+    }
   }
   return absl::OkStatus();
 }

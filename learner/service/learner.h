@@ -51,11 +51,14 @@ class Learner {
   void Start();
   void Stop();
 
-  // Validates and stores (or, for evaluation, scores) one episode. Waits up to `max_wait`
-  // for the update backlog to shrink first; DeadlineExceeded if it does not (not stored).
-  // With a `stream_id`, an episode whose (actor_id, stream_id, sequence) was already accepted
-  // is acknowledged again without being stored (an actor's resend after a reconnect).
-  absl::Status Submit(const std::string& actor_id, const v1::EpisodeData& episode,
+  // Validates and stores (or, for evaluation, scores) the episodes of one request (1 to
+  // kMaxEpisodesPerRequest), all or none: one invalid episode rejects them all. Waits up to
+  // `max_wait` for the update backlog to shrink first; DeadlineExceeded if it does not (not
+  // stored). With a `stream_id`, a request whose (actor_id, stream_id, sequence) was already
+  // accepted is acknowledged again without being stored (an actor's resend after a reconnect).
+  static constexpr int kMaxEpisodesPerRequest = 4096;
+  absl::Status Submit(const std::string& actor_id,
+                      const google::protobuf::RepeatedPtrField<v1::EpisodeData>& episodes,
                       bool evaluation, absl::Duration max_wait, uint64_t stream_id = 0,
                       uint64_t sequence = 0);
   // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.

@@ -20,11 +20,8 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     response.Clear();
     response.set_sequence(request.sequence());
     const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
-    absl::Status s = request.has_episode()
-                         ? learner_->Submit(actor, request.episode(), request.evaluation(),
-                                            absl::Seconds(30), request.stream_id(),
-                                            request.sequence())
-                         : absl::InvalidArgumentError("request carries no episode");
+    absl::Status s = learner_->Submit(actor, request.episodes(), request.evaluation(),
+                                      absl::Seconds(30), request.stream_id(), request.sequence());
     response.set_accepted(s.ok());
     if (!s.ok()) {
       response.mutable_error()->set_code(static_cast<int>(s.code()));

@@ -224,8 +224,9 @@ TEST(Cluster, RecoversFromActorKillEnvServerRestartAndLearnerResume) {
   c.learner_.Wait(absl::Seconds(30));
 }
 
-// An actor writes unacknowledged episodes again after a reconnect; the learner stores each
-// (actor, stream id, sequence) once and acknowledges the repeat.
+// An actor writes unacknowledged requests again after a reconnect; the learner stores each
+// (actor, stream id, sequence) once and acknowledges the repeat. A request carries one or more
+// episodes and is accepted or rejected whole.
 TEST(Cluster, ResentEpisodesAreStoredOnce) {
   Cluster c;
   ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
@@ -237,42 +238,48 @@ TEST(Cluster, ResentEpisodesAreStoredOnce) {
   e.params.assign(3 * 3, 0.1f);
   e.rewards = {0.1, 0.2, 0.3};
   e.terminal = true;
+  Episode bad = e;
+  bad.actions = {0, 1};  // 3 rewards, 2 actions
   auto send = [&](grpc::ClientReaderWriter<v1::SubmitEpisodesRequest,
                                            v1::SubmitEpisodesResponse>* stream,
-                  uint64_t stream_id, uint64_t sequence) {
+                  uint64_t stream_id, uint64_t sequence, std::vector<const Episode*> episodes,
+                  bool accept = true) {
     v1::SubmitEpisodesRequest r;
     r.set_actor_id("resender");
     r.set_stream_id(stream_id);
     r.set_sequence(sequence);
-    EpisodeToProto(e, r.mutable_episode());
+    for (const Episode* ep : episodes) EpisodeToProto(*ep, r.add_episodes());
     v1::SubmitEpisodesResponse ack;
     EXPECT_TRUE(stream->Write(r));
     EXPECT_TRUE(stream->Read(&ack));
-    EXPECT_TRUE(ack.accepted()) << ack.error().message();
+    EXPECT_EQ(ack.accepted(), accept) << stream_id << "/" << sequence << ": " << ack.error().message();
     EXPECT_EQ(ack.sequence(), sequence);
   };
   for (int connection = 0; connection < 2; ++connection) {  // the second one "reconnects"
     grpc::ClientContext context;
     auto stream = c.stub()->SubmitEpisodes(&context);
-    send(stream.get(), 77, 1);
-    send(stream.get(), 77, 2);
+    send(stream.get(), 77, 1, {&e});
+    send(stream.get(), 77, 2, {&e, &e});  // two episodes in one request
     stream->WritesDone();
     EXPECT_TRUE(stream->Finish().ok());
   }
   {
     grpc::ClientContext context;
     auto stream = c.stub()->SubmitEpisodes(&context);
-    send(stream.get(), 77, 3);  // new
-    send(stream.get(), 78, 1);  // another actor process with the same id: new
-    send(stream.get(), 0, 0);   // no stream id: never treated as a repeat
-    send(stream.get(), 0, 0);
+    send(stream.get(), 77, 3, {&e});  // new
+    send(stream.get(), 78, 1, {&e});  // another actor process with the same id: new
+    send(stream.get(), 0, 0, {&e});   // no stream id: never treated as a repeat
+    send(stream.get(), 0, 0, {&e});
+    send(stream.get(), 77, 4, {&e, &bad}, false);  // one invalid episode rejects both
+    send(stream.get(), 77, 5, {}, false);          // no episode
+    send(stream.get(), 77, 4, {&e});               // the rejected sequence was not recorded
     stream->WritesDone();
     EXPECT_TRUE(stream->Finish().ok());
   }
   auto s = c.Status();
   ASSERT_TRUE(s.ok()) << s.status();
-  EXPECT_EQ(s->episodes_received(), 6u);
-  EXPECT_EQ(s->steps_received(), 18u);
+  EXPECT_EQ(s->episodes_received(), 8u);
+  EXPECT_EQ(s->steps_received(), 24u);
 }
 
 // With a token every service refuses anonymous callers, and actors holding the token train.
