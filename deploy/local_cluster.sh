@@ -3,7 +3,7 @@
 # learner, on free ports, with logs, metrics and checkpoints under one run directory.
 #   deploy/local_cluster.sh up [--config FILE] [--env_servers E] [--actors A] [--num_envs N]
 #                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
-#                              [--submit_window W]  (actors: unacknowledged episodes, default 4)
+#                              [--submit_window W]  (actors: unacknowledged requests, default 4)
 #   deploy/local_cluster.sh wait --episodes N [--poll_s 10] [--run_dir DIR]   progress until the
 #                              learner has received N training episodes
 #   deploy/local_cluster.sh eval --episodes N [--run_dir DIR]   greedy evaluation of the current
