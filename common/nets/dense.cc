@@ -6,7 +6,6 @@
 #include <cstring>
 #include <numeric>
 
-#include "common/status.h"
 
 namespace mpdqn::nets::dense {
 namespace {

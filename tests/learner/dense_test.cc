@@ -4,7 +4,7 @@
 // in agent_parity_test (which runs the dense path too, as the CPU default).
 // Tolerances: float32 sums in a different order.
 //   traced tensors of one update:   |a − b| ≤ 1e−5·max|b| over the tensor (+1e−7)
-//   weights after 5 updates:        |a − b| ≤ 2e−6 + 1e−5·|b|   (the golden weight rule)
+//   weights after 5 updates:        |a − b| ≤ 2e−6 + 1e−5·|b|   (the golden weight rule; Adam ε 1e−3, see MakeConfig)
 //   off-block ∂Q_k/∂x_j:            exactly 0 (multi-pass, split)
 #include <gtest/gtest.h>
 
@@ -79,6 +79,12 @@ AgentConfig MakeConfig(const Case& tc) {
   c.lr_q = 1e-2;
   c.lr_actor = 1e-2;
   c.clip_grad = 1.0;  // small, so that clipping is exercised
+  // Adam's step lr·m̂/(√v̂ + ε) is ±lr for any gradient well above ε, whatever its size: with
+  // the default ε = 1e−8 a gradient that is 1e−9 in one path and −1e−9 in the other (float
+  // sums in another order, of terms that nearly cancel) moves a weight by 2·lr·0.09 between
+  // them. A larger ε makes the step continuous in the gradient, so weights after several
+  // updates are a fair comparison of the two paths.
+  c.adam_eps = 1e-3;
   ApplyOptions(tc.options, &c);
   return c;
 }
