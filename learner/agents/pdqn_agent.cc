@@ -174,7 +174,12 @@ UpdateStats PdqnAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
   const int64_t* a = actions.data_ptr<int64_t>();
   for (int64_t i = 0; i < n; ++i) MPDQN_CHECK(a[i] >= 0 && a[i] < k_count);
   DenseScratch& w = dense_;
+  // Buffers the kernels overwrite whole, and the one gradient buffer that is filled sparsely.
   auto sized = [](std::vector<float>& v, int64_t size) -> float* {
+    v.resize(static_cast<size_t>(size));
+    return v.data();
+  };
+  auto zeroed = [](std::vector<float>& v, int64_t size) -> float* {
     v.assign(static_cast<size_t>(size), 0.0f);
     return v.data();
   };
@@ -215,7 +220,7 @@ UpdateStats PdqnAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
   float* q_values = sized(w.q_values, n * k_count);
   dense::QForward(q, s, params.data_ptr<float>(), n, &w.q_tape, q_values);
   std::vector<float> q_taken(n);
-  float* dq = sized(w.dq, n * k_count);
+  float* dq = zeroed(w.dq, n * k_count);
   double loss = 0.0;
   const float mse_scale = static_cast<float>(2.0 / n);
   for (int64_t i = 0; i < n; ++i) {
@@ -250,7 +255,7 @@ UpdateStats PdqnAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
   }
   const float inv_n = static_cast<float>(1.0 / n);
   double objective = 0.0;
-  float* dq_hat = sized(w.dq, n * k_count);
+  float* dq_hat = zeroed(w.dq, n * k_count);
   for (int64_t i = 0; i < n; ++i) {
     for (int64_t k = 0; k < k_count; ++k) {
       if (config_.indexed && k != a[i]) continue;
@@ -265,10 +270,15 @@ UpdateStats PdqnAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
   Trace(trace, "actor_step.q", w.q_hat, {n, k_count});
   TraceScalar(trace, "actor_step.J", objective);
   Trace(trace, "actor_step.delta_a", w.delta, {n, p});
-  if (config_.inverting_gradients) {  // bounds (−1, 1), as InvertGradients
-    for (int64_t i = 0; i < n * p; ++i) {
-      delta[i] = delta[i] > 0.0f ? delta[i] * ((1.0f - x[i]) / 2.0f)
-                                 : delta[i] * ((x[i] - -1.0f) / 2.0f);
+  if (config_.inverting_gradients) {  // InvertGradients' expressions, element-wise
+    const float* low = param_low_.data_ptr<float>();
+    const float* high = param_high_.data_ptr<float>();
+    for (int64_t i = 0; i < n; ++i) {
+      for (int64_t j = 0; j < p; ++j) {
+        float& dl = delta[i * p + j];
+        const float v = x[i * p + j], range = high[j] - low[j];
+        dl = dl > 0.0f ? dl * ((high[j] - v) / range) : dl * ((v - low[j]) / range);
+      }
     }
   }
   Trace(trace, "actor_step.delta_a_inverted", w.delta, {n, p});
