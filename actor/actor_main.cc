@@ -127,9 +127,8 @@ absl::StatusOr<nets::NetworkConfig> NetworksFrom(const v1::NetworkArchitecture& 
   c.param_sizes.assign(a.param_sizes().begin(), a.param_sizes().end());
   c.q_hidden.assign(a.q_hidden().begin(), a.q_hidden().end());
   c.actor_hidden.assign(a.actor_hidden().begin(), a.actor_hidden().end());
-  c.q_activation = a.q_activation() == "relu" ? nets::Activation::kReLU : nets::Activation::kLeakyReLU;
-  c.actor_activation =
-      a.actor_activation() == "relu" ? nets::Activation::kReLU : nets::Activation::kLeakyReLU;
+  ASSIGN_OR_RETURN(c.q_activation, nets::ParseActivation(a.q_activation()));
+  ASSIGN_OR_RETURN(c.actor_activation, nets::ParseActivation(a.actor_activation()));
   RETURN_IF_ERROR(c.Validate());
   return c;
 }
@@ -458,6 +457,11 @@ absl::Status Run() {
       figures.status.set_sessions_opened(sessions);
       figures.status.set_env_server(target);
     }
+    if (absl::Status s = actor::PolicyActor::CheckCompatible(policy, (*env)->opened()); !s.ok()) {
+      spdlog::error("env server {}: {}; retrying", target, s.ToString());
+      backoff.Wait();
+      continue;
+    }
     actor::PolicyActor acting(policy, (*env)->opened(), exploration, seed + sessions);
     // An evaluation with a fixed number of episodes takes environment i's first m_i episodes
     // (Σ m_i = max_episodes), so short episodes are not over-counted.
@@ -487,7 +491,12 @@ absl::Status Run() {
       }
       finished.clear();
       summaries.clear();
-      acting.Observe(response, &finished, &summaries);
+      if (absl::Status s = acting.Observe(response, &finished, &summaries); !s.ok()) {
+        dropped += num_envs;
+        spdlog::warn("env server {} sent a malformed step ({}); session dropped", target,
+                     s.ToString());
+        break;
+      }
       for (size_t i = 0; i < finished.size(); ++i) {
         if (max_episodes > 0 && episodes >= max_episodes) break;  // exactly max_episodes
         int64_t& left = quota[summaries[i].first];

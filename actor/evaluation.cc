@@ -49,7 +49,7 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
     actor.Act(/*epsilon=*/-1.0, &request);
     RETURN_IF_ERROR(env->Step(request, &response));
     summaries.clear();
-    actor.Observe(response, nullptr, &summaries);
+    RETURN_IF_ERROR(actor.Observe(response, nullptr, &summaries));
     for (const auto& [i, s] : summaries) {
       if (quota[i] == 0) continue;
       --quota[i];

@@ -2,6 +2,7 @@
 
 #include <torch/types.h>
 
+#include "absl/strings/str_cat.h"
 #include "common/status.h"
 
 namespace mpdqn::actor {
@@ -14,6 +15,27 @@ std::vector<int> Offsets(const v1::DomainSpec& spec) {
 }
 
 }  // namespace
+
+absl::Status PolicyActor::CheckCompatible(const nets::PolicyNetworks& policy,
+                                          const v1::OpenSessionResponse& opened) {
+  const v1::DomainSpec& spec = opened.spec();
+  const nets::NetworkConfig& c = policy->config();
+  const int obs = spec.observation_size();
+  int params = 0;
+  for (const auto& a : spec.actions()) params += a.parameters_size();
+  if (obs < 1 || opened.observations_size() % obs != 0 || opened.observations_size() == 0 ||
+      params != spec.parameter_size()) {
+    return absl::InvalidArgumentError("the session's spec and first observations disagree");
+  }
+  if (c.state_size != obs || c.param_size() != spec.parameter_size() ||
+      c.num_actions() != spec.actions_size()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the policy (state ", c.state_size, ", ", c.num_actions(), " actions, ", c.param_size(),
+        " parameters) does not fit the domain ", spec.id(), " (", obs, ", ", spec.actions_size(),
+        ", ", spec.parameter_size(), ")"));
+  }
+  return absl::OkStatus();
+}
 
 PolicyActor::PolicyActor(nets::PolicyNetworks policy, const v1::OpenSessionResponse& opened,
                          const ExplorationConfig& exploration, uint64_t seed)
@@ -71,10 +93,9 @@ void PolicyActor::Act(double epsilon, v1::StepRequest* request) {
   request->mutable_params()->Assign(params_.begin(), params_.end());
 }
 
-void PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finished,
-                          std::vector<std::pair<int, EpisodeSummary>>* summaries) {
-  MPDQN_CHECK(r.rewards_size() == num_envs_);
-  MPDQN_CHECK(r.observations_size() == num_envs_ * obs_size_);
+absl::Status PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finished,
+                                  std::vector<std::pair<int, EpisodeSummary>>* summaries) {
+  RETURN_IF_ERROR(CheckResponse(r));
   int done_index = 0;
   for (int i = 0; i < num_envs_; ++i) {
     Episode& e = building_[i];
@@ -92,7 +113,6 @@ void PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finis
       e.observations.insert(e.observations.end(), next, next + obs_size_);
       continue;
     }
-    MPDQN_CHECK(done_index < r.done_envs_size() && r.done_envs(done_index) == i);
     const float* last = r.final_observations().data() + static_cast<size_t>(done_index) * obs_size_;
     ++done_index;
     e.observations.insert(e.observations.end(), last, last + obs_size_);
@@ -106,6 +126,38 @@ void PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finis
     StartEpisode(i, next);  // auto-reset: `next` is the new episode's first observation
   }
   observations_.assign(r.observations().begin(), r.observations().end());
+  return absl::OkStatus();
+}
+
+absl::Status PolicyActor::CheckResponse(const v1::StepResponse& r) const {
+  const int n = num_envs_;
+  if (r.rewards_size() != n || r.terminals_size() != n || r.truncations_size() != n ||
+      r.observations_size() != n * obs_size_) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "step response for ", n, " environments of ", obs_size_, " features has ",
+        r.rewards_size(), " rewards, ", r.terminals_size(), " terminals, ", r.truncations_size(),
+        " truncations and ", r.observations_size(), " observation values"));
+  }
+  int done = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!(r.terminals(i) || r.truncations(i))) continue;
+    if (done >= r.done_envs_size() || r.done_envs(done) != i) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("step response: environment ", i, " ended but done_envs does not list it"));
+    }
+    ++done;
+  }
+  if (r.done_envs_size() != done || r.final_observations_size() != done * obs_size_) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "step response: ", done, " episodes ended but done_envs has ", r.done_envs_size(),
+        " entries and final_observations ", r.final_observations_size(), " values"));
+  }
+  if (done > 0 && (r.episode_returns_size() != n || r.episode_lengths_size() != n ||
+                   r.goals_scored_size() != n || r.end_reasons_size() != n)) {
+    return absl::InvalidArgumentError(
+        "step response: an episode ended but the per-environment summaries are incomplete");
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace mpdqn::actor

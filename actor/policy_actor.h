@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "absl/status/status.h"
 #include "actor/exploration.h"
 #include "common/episode.h"
 #include "common/nets/policy.h"
@@ -23,7 +24,10 @@ struct EpisodeSummary {
 
 class PolicyActor {
  public:
-  // `policy` is used, not copied (thread-compatibility is the caller's business).
+  // `policy` is used, not copied (thread-compatibility is the caller's business). The policy's
+  // sizes must match the session's spec: CheckCompatible tells (both come from other processes).
+  static absl::Status CheckCompatible(const nets::PolicyNetworks& policy,
+                                      const v1::OpenSessionResponse& opened);
   PolicyActor(nets::PolicyNetworks policy, const v1::OpenSessionResponse& opened,
               const ExplorationConfig& exploration, uint64_t seed);
 
@@ -33,8 +37,10 @@ class PolicyActor {
   // when epsilon < 0 (no exploration at all), else ε-greedy with parameter noise.
   void Act(double epsilon, v1::StepRequest* request);
   // Consumes the step's results: appends every transition, moves each finished episode to
-  // `finished` (may be null: evaluation) and its summary to `summaries`.
-  void Observe(const v1::StepResponse& response, std::vector<Episode>* finished,
+  // `finished` (may be null: evaluation) and its summary to `summaries`. A response whose
+  // shape does not match the session (it comes from another process) is refused with
+  // InvalidArgument before anything is appended.
+  absl::Status Observe(const v1::StepResponse& response, std::vector<Episode>* finished,
                std::vector<std::pair<int, EpisodeSummary>>* summaries);
 
   int num_envs() const { return num_envs_; }
@@ -42,6 +48,7 @@ class PolicyActor {
 
  private:
   void StartEpisode(int env, const float* observation);
+  absl::Status CheckResponse(const v1::StepResponse& response) const;
 
   nets::PolicyNetworks policy_;
   const int num_envs_, obs_size_, param_size_, num_actions_;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -27,6 +28,28 @@ struct Episode {
   double undiscounted_return() const;
   // Sizes consistent, every value finite, at least one transition.
   absl::Status Validate() const;
+  // Validate() without the values: at least one transition, element counts match the sizes.
+  absl::Status CheckCounts() const;
 };
+
+// What a receiver accepts, from its own domain and algorithm (never from the episode).
+struct EpisodeLimits {
+  int32_t observation_size = 0;
+  int32_t parameter_size = 0;
+  int32_t score_size = 0;
+  int32_t num_actions = 0;    // every action index in [0, num_actions); 0 = not checked
+  int32_t max_length = 0;     // most transitions (the domain's max_episode_steps); 0 = no limit
+};
+
+// Largest magnitude accepted for any observation, parameter, score or reward. The domains'
+// values are O(1)–O(100); a finite 1e30 would overflow the loss to inf and poison the weights.
+inline constexpr double kMaxEpisodeValueMagnitude = 1e6;
+
+// Everything Validate() checks, then the sizes, action indices, length and value magnitudes
+// against `limits`. The error names the field and index ("actions[3] = 7 outside [0, 3)");
+// `kind`, when given, receives the refusal's kind for counting: episode_shape,
+// episode_length, episode_malformed, episode_action, episode_value.
+absl::Status ValidateEpisode(const Episode& episode, const EpisodeLimits& limits,
+                             std::string* kind = nullptr);
 
 }  // namespace mpdqn

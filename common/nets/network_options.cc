@@ -25,10 +25,11 @@ absl::StatusOr<std::vector<int64_t>> Layers(OptionReader& r, const std::string& 
 
 absl::StatusOr<Activation> ActivationOf(OptionReader& r, const std::string& key) {
   ASSIGN_OR_RETURN(std::string a, r.String(key, "relu"));
-  if (a == "relu") return Activation::kReLU;
-  if (a == "leaky_relu") return Activation::kLeakyReLU;
-  return absl::InvalidArgumentError(absl::StrCat("option '", key, "': '", a,
-                                                 "' is not relu or leaky_relu"));
+  auto parsed = ParseActivation(a);
+  if (!parsed.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("option '", key, "': ", parsed.status().message()));
+  }
+  return *parsed;
 }
 
 }  // namespace

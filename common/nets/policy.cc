@@ -27,6 +27,17 @@ const char* AlgorithmName(Algorithm a) {
   return "?";
 }
 
+absl::StatusOr<Activation> ParseActivation(const std::string& name) {
+  if (name == "relu") return Activation::kReLU;
+  if (name == "leaky_relu") return Activation::kLeakyReLU;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown activation '", name, "' (relu, leaky_relu)"));
+}
+
+const char* ActivationName(Activation a) {
+  return a == Activation::kReLU ? "relu" : "leaky_relu";
+}
+
 QHead HeadOf(Algorithm a) {
   switch (a) {
     case Algorithm::kPdqn: return QHead::kSinglePass;
@@ -41,13 +52,29 @@ int64_t NetworkConfig::param_size() const {
 
 absl::Status NetworkConfig::Validate() const {
   if (state_size <= 0) return absl::InvalidArgumentError("state_size must be positive");
-  if (param_sizes.size() < 2) return absl::InvalidArgumentError("need at least two actions");
+  // Caps far above every domain's (HFO: 59 features, 3 actions, layers of 1024), so that a
+  // description from another process cannot make us allocate without bound.
+  if (state_size > kMaxStateSize) {
+    return absl::InvalidArgumentError(absl::StrCat("state_size above ", kMaxStateSize));
+  }
+  if (param_sizes.size() < 2 || param_sizes.size() > kMaxActions) {
+    return absl::InvalidArgumentError(absl::StrCat("need 2 to ", kMaxActions, " actions"));
+  }
   for (int64_t p : param_sizes) {
-    if (p < 0) return absl::InvalidArgumentError("negative parameter block size");
+    if (p < 0 || p > kMaxParameterBlock) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("parameter block sizes must lie in [0, ", kMaxParameterBlock, "]"));
+    }
   }
   for (const auto* layers : {&q_hidden, &actor_hidden}) {
+    if (layers->size() > kMaxHiddenLayers) {
+      return absl::InvalidArgumentError(absl::StrCat("at most ", kMaxHiddenLayers, " hidden layers"));
+    }
     for (int64_t h : *layers) {
-      if (h <= 0) return absl::InvalidArgumentError("hidden layer sizes must be positive");
+      if (h <= 0 || h > kMaxHiddenWidth) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("hidden layer sizes must lie in [1, ", kMaxHiddenWidth, "]"));
+      }
     }
   }
   if (algorithm == Algorithm::kPaddpg && actor_hidden.empty()) {

@@ -17,8 +17,17 @@ namespace mpdqn::nets {
 enum class Algorithm { kPdqn, kMpdqn, kSpdqn, kPaddpg };
 absl::StatusOr<Algorithm> ParseAlgorithm(const std::string& name);  // pdqn mpdqn spdqn paddpg
 const char* AlgorithmName(Algorithm a);
+absl::StatusOr<Activation> ParseActivation(const std::string& name);  // relu leaky_relu
+const char* ActivationName(Activation a);
 inline bool IsPdqnFamily(Algorithm a) { return a != Algorithm::kPaddpg; }
 QHead HeadOf(Algorithm a);  // P-DQN family only
+
+// Bounds NetworkConfig::Validate enforces (a config may come from another process).
+inline constexpr int64_t kMaxStateSize = 4096;
+inline constexpr size_t kMaxActions = 256;
+inline constexpr int64_t kMaxParameterBlock = 256;
+inline constexpr size_t kMaxHiddenLayers = 8;
+inline constexpr int64_t kMaxHiddenWidth = 8192;
 
 struct NetworkConfig {
   Algorithm algorithm = Algorithm::kMpdqn;

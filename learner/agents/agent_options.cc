@@ -40,6 +40,7 @@ absl::StatusOr<ReplayConfig> ReplayConfigFrom(OptionReader& r, const AgentConfig
   c.gamma = agent.gamma;
   c.observation_size = static_cast<int32_t>(agent.networks.state_size);
   c.parameter_size = static_cast<int32_t>(agent.networks.param_size());
+  c.num_actions = static_cast<int32_t>(agent.networks.num_actions());
   c.score_size = nets::IsPdqnFamily(agent.networks.algorithm)
                      ? 0
                      : static_cast<int32_t>(agent.networks.num_actions());

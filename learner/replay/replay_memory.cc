@@ -11,10 +11,22 @@ namespace mpdqn::learner {
 absl::Status ReplayConfig::Validate() const {
   if (capacity < 1) return absl::InvalidArgumentError("replay capacity must be >= 1");
   if (observation_size < 1) return absl::InvalidArgumentError("observation_size must be >= 1");
-  if (parameter_size < 0 || score_size < 0) return absl::InvalidArgumentError("bad sizes");
+  if (parameter_size < 0 || score_size < 0 || num_actions < 1 || max_episode_length < 0) {
+    return absl::InvalidArgumentError("bad sizes");
+  }
   if (!(gamma >= 0.0 && gamma <= 1.0)) return absl::InvalidArgumentError("gamma outside [0, 1]");
   if (!(reward_scale > 0.0)) return absl::InvalidArgumentError("reward_scale must be positive");
   return absl::OkStatus();
+}
+
+EpisodeLimits ReplayConfig::limits() const {
+  EpisodeLimits l;
+  l.observation_size = observation_size;
+  l.parameter_size = parameter_size;
+  l.score_size = score_size;
+  l.num_actions = num_actions;
+  l.max_length = max_episode_length;
+  return l;
 }
 
 Batch Batch::To(const torch::Device& device) const {
@@ -53,14 +65,7 @@ int64_t ReplayMemory::bytes() const {
 }
 
 absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
-  RETURN_IF_ERROR(e.Validate());
-  if (e.observation_size != config_.observation_size ||
-      e.parameter_size != config_.parameter_size || e.score_size != config_.score_size) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "episode sizes (obs ", e.observation_size, ", params ", e.parameter_size, ", scores ",
-        e.score_size, ") do not match the replay (", config_.observation_size, ", ",
-        config_.parameter_size, ", ", config_.score_size, ")"));
-  }
+  RETURN_IF_ERROR(ValidateEpisode(e, config_.limits()));
   const int64_t t_len = e.length();
   const int s = config_.observation_size, p = config_.parameter_size, k = config_.score_size;
   // Monte-Carlo returns of the scaled rewards, backwards in double (as the reference):

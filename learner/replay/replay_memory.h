@@ -20,6 +20,8 @@ struct ReplayConfig {
   int32_t observation_size = 0;
   int32_t parameter_size = 0;
   int32_t score_size = 0;     // K for PA-DDPG, else 0
+  int32_t num_actions = 0;    // K: stored action indices lie in [0, K)
+  int32_t max_episode_length = 0;  // the domain's max_episode_steps (0 = not checked)
   double gamma = 0.99;        // for the Monte-Carlo returns
   double reward_scale = 1.0;  // applied to rewards before storing (Goal: 1/50)
   // Reference quirks, off by default (algorithms.md §11):
@@ -27,6 +29,8 @@ struct ReplayConfig {
   bool store_all_nonterminal = false;   // PA-DDPG: every transition stored with d = 0
   bool first_return_zero = false;       // n-step driver: G_0 = 0 for episodes of ≥ 2 steps
   absl::Status Validate() const;
+  // What InsertEpisode accepts (the learner checks submitted episodes against the same).
+  EpisodeLimits limits() const;
 };
 
 // A minibatch (B rows) on the CPU; Batch::To moves it.
@@ -47,8 +51,7 @@ class ReplayMemory {
  public:
   explicit ReplayMemory(const ReplayConfig& config);
 
-  // Validates the episode's sizes against the config (InvalidArgument, nothing stored), then
-  // appends its transitions, overwriting the oldest when full.
+  // Validates the episode against limits() (InvalidArgument, nothing stored), then appends its transitions, overwriting the oldest when full.
   absl::Status InsertEpisode(const Episode& episode);
 
   int64_t size() const { return size_; }

@@ -14,10 +14,6 @@
 namespace mpdqn::learner {
 namespace {
 
-const char* ActivationName(nets::Activation a) {
-  return a == nets::Activation::kReLU ? "relu" : "leaky_relu";
-}
-
 uint64_t ResidentBytes() {
   std::ifstream in("/proc/self/statm");
   uint64_t pages = 0, resident = 0;
@@ -111,36 +107,48 @@ void Learner::UpdateLoop() {
 
 void Learner::CountError(const std::string& kind) {
   absl::MutexLock lock(&stats_mu_);
-  ++errors_[kind];
+  const uint64_t n = ++errors_[kind];
+  // Rate-limited: at most one line per kind and second, with the running count.
+  absl::Time& last = last_error_log_[kind];
+  const absl::Time now = absl::Now();
+  if (now - last >= absl::Seconds(1)) {
+    last = now;
+    spdlog::warn("refused request ({}), {} so far", kind, n);
+  }
 }
 
 absl::Status Learner::Submit(const std::string& actor_id,
                              const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
                              bool evaluation, absl::Duration max_wait, uint64_t stream_id,
                              uint64_t sequence) {
+  if (actor_id.size() > kMaxActorIdBytes) {
+    CountError("bad_actor_id");
+    return absl::InvalidArgumentError(
+        absl::StrCat("actor_id is ", actor_id.size(), " bytes; at most ", kMaxActorIdBytes));
+  }
   if (data.empty() || data.size() > kMaxEpisodesPerRequest) {
-    CountError("invalid_episode");
+    CountError("request_size");
     return absl::InvalidArgumentError(absl::StrCat("a request carries 1 to ",
                                                    kMaxEpisodesPerRequest, " episodes, got ",
                                                    data.size()));
   }
   std::vector<Episode> episodes;
   episodes.reserve(data.size());
-  const ReplayConfig& rc = config_.core.replay;
-  for (const v1::EpisodeData& d : data) {
-    episodes.push_back(EpisodeFromProto(d));
-    const Episode& episode = episodes.back();
-    if (absl::Status s = episode.Validate(); !s.ok()) {
-      CountError("invalid_episode");
-      return s;
+  const EpisodeLimits limits = config_.core.replay.limits();
+  for (int i = 0; i < data.size(); ++i) {
+    episodes.push_back(EpisodeFromProto(data[i]));
+    std::string kind;
+    if (absl::Status s = ValidateEpisode(episodes.back(), limits, &kind); !s.ok()) {
+      CountError(kind);
+      return absl::InvalidArgumentError(absl::StrCat("episode ", i, ": ", s.message()));
     }
-    if (episode.observation_size != rc.observation_size ||
-        episode.parameter_size != rc.parameter_size || episode.score_size != rc.score_size) {
-      CountError("episode_shape_mismatch");
-      return absl::InvalidArgumentError(absl::StrCat(
-          "episode shape (obs ", episode.observation_size, ", params ", episode.parameter_size,
-          ", scores ", episode.score_size, ") does not match the learner's domain (",
-          rc.observation_size, ", ", rc.parameter_size, ", ", rc.score_size, ")"));
+  }
+  {
+    absl::MutexLock lock(&stats_mu_);
+    if (actors_.size() >= kMaxActors && actors_.find(actor_id) == actors_.end()) {
+      ++errors_["too_many_actors"];
+      return absl::ResourceExhaustedError(
+          absl::StrCat("the learner tracks at most ", kMaxActors, " actor ids"));
     }
   }
   if (!evaluation) {
@@ -214,8 +222,8 @@ void Learner::FillArchitecture(v1::NetworkArchitecture* out) const {
   out->mutable_param_sizes()->Assign(n.param_sizes.begin(), n.param_sizes.end());
   out->mutable_q_hidden()->Assign(n.q_hidden.begin(), n.q_hidden.end());
   out->mutable_actor_hidden()->Assign(n.actor_hidden.begin(), n.actor_hidden.end());
-  out->set_q_activation(ActivationName(n.q_activation));
-  out->set_actor_activation(ActivationName(n.actor_activation));
+  out->set_q_activation(nets::ActivationName(n.q_activation));
+  out->set_actor_activation(nets::ActivationName(n.actor_activation));
 }
 
 void Learner::FillStatus(v1::LearnerStatusResponse* out) {

@@ -56,7 +56,11 @@ class Learner {
   // `max_wait` for the update backlog to shrink first; DeadlineExceeded if it does not (not
   // stored). With a `stream_id`, a request whose (actor_id, stream_id, sequence) was already
   // accepted is acknowledged again without being stored (an actor's resend after a reconnect).
+  // Every episode is checked against the learner's own domain and algorithm first
+  // (ValidateEpisode with the replay's limits); refusals are counted by kind in GetStatus.
   static constexpr int kMaxEpisodesPerRequest = 4096;
+  static constexpr size_t kMaxActorIdBytes = 128;
+  static constexpr size_t kMaxActors = 4096;  // distinct actor ids tracked in status
   absl::Status Submit(const std::string& actor_id,
                       const google::protobuf::RepeatedPtrField<v1::EpisodeData>& episodes,
                       bool evaluation, absl::Duration max_wait, uint64_t stream_id = 0,
@@ -115,6 +119,7 @@ class Learner {
   std::deque<std::tuple<double, bool, int>> recent_eval_ ABSL_GUARDED_BY(stats_mu_);
   uint64_t eval_episodes_ ABSL_GUARDED_BY(stats_mu_) = 0;
   std::map<std::string, uint64_t> errors_ ABSL_GUARDED_BY(stats_mu_);
+  std::map<std::string, absl::Time> last_error_log_ ABSL_GUARDED_BY(stats_mu_);
   uint64_t steps_received_ ABSL_GUARDED_BY(stats_mu_) = 0;
 };
 

@@ -34,6 +34,8 @@ ABSL_FLAG(int, keep_checkpoints, 3, "Checkpoints kept.");
 ABSL_FLAG(bool, resume, false, "Start from the newest checkpoint in --checkpoint_dir.");
 ABSL_FLAG(int64_t, publish_every, 50, "Updates between published policy versions.");
 ABSL_FLAG(int64_t, max_update_backlog, 2000, "Delay acknowledgements while more updates are owed.");
+ABSL_FLAG(int, max_message_bytes, 16 << 20,
+          "Largest accepted message (bounds the bytes of one SubmitEpisodes request).");
 ABSL_FLAG(std::string, metrics, "", "Append a JSON-lines status record here every 10 s.");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
@@ -74,6 +76,7 @@ absl::Status Run() {
     ASSIGN_OR_RETURN(server.auth_token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
   }
   server.insecure = absl::GetFlag(FLAGS_insecure);
+  server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   learner::LearnerServiceImpl service(&learner, server.auth_token);
   ASSIGN_OR_RETURN(StartedServer started, StartServer(server, {&service}));
   learner.Start();

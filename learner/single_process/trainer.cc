@@ -53,6 +53,7 @@ absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options) {
   t.core.seed = t.seed;
   ASSIGN_OR_RETURN(t.core.agent, AgentConfigFrom(r, networks));
   ASSIGN_OR_RETURN(t.core.replay, ReplayConfigFrom(r, t.core.agent));
+  t.core.replay.max_episode_length = probe->spec().max_episode_steps();
   RETURN_IF_ERROR(RateLimitFrom(r, &t.core));
   ASSIGN_OR_RETURN(t.exploration, actor::ExplorationConfigFrom(r));
   RETURN_IF_ERROR(r.CheckAllUsed());
@@ -114,7 +115,7 @@ absl::Status Trainer::Train(
     p.steps += acting.num_envs();
     finished.clear();
     summaries.clear();
-    acting.Observe(response, &finished, &summaries);
+    RETURN_IF_ERROR(acting.Observe(response, &finished, &summaries));
     for (size_t i = 0; i < finished.size() && p.episodes < config_.episodes; ++i) {
       RETURN_IF_ERROR(core_->InsertEpisode(finished[i]));
       ++p.episodes;

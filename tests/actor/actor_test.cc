@@ -135,7 +135,7 @@ TEST(PolicyActor, AssemblesWholeEpisodesFromVectorSteps) {
     actor.Act(1.0, &request);
     ASSERT_EQ(request.actions_size(), 4);
     ASSERT_TRUE(env->Step(request, &response).ok());
-    actor.Observe(response, &finished, &summaries);
+    ASSERT_TRUE(actor.Observe(response, &finished, &summaries).ok());
   }
   ASSERT_GE(finished.size(), 8u);
   ASSERT_EQ(finished.size(), summaries.size());
@@ -148,6 +148,45 @@ TEST(PolicyActor, AssemblesWholeEpisodesFromVectorSteps) {
     EXPECT_FLOAT_EQ(e.observations[0], static_cast<float>(-0.96208530805687209));
     EXPECT_EQ(e.terminal, summaries[i].second.end_reason != v1::END_REASON_TIME_LIMIT);
   }
+}
+
+// Step responses and specs come from other processes: a malformed one is refused with a
+// status (never a CHECK), and the actor goes on with the next good response.
+TEST(PolicyActor, RefusesMalformedStepResponsesAndIncompatibleSpecs) {
+  v1::OpenSessionRequest open;
+  open.set_domain("platform");
+  open.set_num_envs(2);
+  open.set_seed(3);
+  auto env = LocalEnvironment::Open(open).value();
+  nets::NetworkConfig c{nets::Algorithm::kMpdqn, 9, {1, 1, 1}, {16}, {16}};
+  nets::PolicyNetworks policy(c);
+  EXPECT_TRUE(PolicyActor::CheckCompatible(policy, env->opened()).ok());
+  nets::NetworkConfig goal_sized{nets::Algorithm::kMpdqn, 17, {2, 1, 1}, {16}, {16}};
+  EXPECT_EQ(PolicyActor::CheckCompatible(nets::PolicyNetworks(goal_sized), env->opened()).code(),
+            absl::StatusCode::kInvalidArgument);
+  PolicyActor actor(policy, env->opened(), ExplorationConfig(), 5);
+  v1::StepRequest request;
+  v1::StepResponse good, bad;
+  std::vector<Episode> finished;
+  std::vector<std::pair<int, EpisodeSummary>> summaries;
+  actor.Act(1.0, &request);
+  ASSERT_TRUE(env->Step(request, &good).ok());
+  bad = good;
+  bad.mutable_rewards()->RemoveLast();
+  EXPECT_EQ(actor.Observe(bad, &finished, &summaries).code(), absl::StatusCode::kInvalidArgument);
+  bad = good;
+  bad.add_observations(0.0f);
+  EXPECT_FALSE(actor.Observe(bad, &finished, &summaries).ok());
+  bad = good;
+  bad.set_terminals(0, true);  // ended, but not listed in done_envs
+  bad.clear_done_envs();
+  bad.clear_final_observations();
+  EXPECT_FALSE(actor.Observe(bad, &finished, &summaries).ok());
+  bad = good;
+  bad.add_done_envs(1);  // listed, but did not end
+  EXPECT_FALSE(actor.Observe(bad, &finished, &summaries).ok());
+  EXPECT_TRUE(finished.empty());
+  EXPECT_TRUE(actor.Observe(good, &finished, &summaries).ok());
 }
 
 }  // namespace

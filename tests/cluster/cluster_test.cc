@@ -7,7 +7,9 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <cmath>
 #include <functional>
+#include <map>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -280,6 +282,92 @@ TEST(Cluster, ResentEpisodesAreStoredOnce) {
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(s->episodes_received(), 8u);
   EXPECT_EQ(s->steps_received(), 24u);
+}
+
+// A third-party client's episodes that break the learner's own domain (Platform: K = 3,
+// 9 features, 3 parameters, at most 200 actions) are refused whole, naming the field and the
+// episode, counted by kind; the learner keeps serving and its updates run on what it stored.
+TEST(Cluster, LearnerRefusesEpisodesOutsideItsDomainAndKeepsTraining) {
+  Cluster c;
+  ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
+  auto episode = [](int length) {
+    Episode e;
+    e.observation_size = 9;
+    e.parameter_size = 3;
+    e.observations.assign((length + 1) * 9, 0.5f);
+    for (int t = 0; t < length; ++t) e.actions.push_back(t % 3);
+    e.params.assign(length * 3, 0.1f);
+    e.rewards.assign(length, 0.01);
+    e.terminal = true;
+    return e;
+  };
+  grpc::ClientContext context;
+  auto stream = c.stub()->SubmitEpisodes(&context);
+  uint64_t sequence = 0;
+  auto submit = [&](std::vector<Episode> episodes, const std::string& actor = "hostile") {
+    v1::SubmitEpisodesRequest r;
+    r.set_actor_id(actor);
+    r.set_stream_id(5);
+    r.set_sequence(++sequence);
+    for (const Episode& ep : episodes) EpisodeToProto(ep, r.add_episodes());
+    v1::SubmitEpisodesResponse ack;
+    EXPECT_TRUE(stream->Write(r));
+    EXPECT_TRUE(stream->Read(&ack));
+    EXPECT_EQ(ack.sequence(), sequence);
+    return ack;
+  };
+  auto refused = [&](std::vector<Episode> episodes, const std::string& names,
+                     const std::string& actor = "hostile") {
+    v1::SubmitEpisodesResponse ack = submit(std::move(episodes), actor);
+    EXPECT_FALSE(ack.accepted()) << names;
+    EXPECT_EQ(ack.error().code(), static_cast<int>(absl::StatusCode::kInvalidArgument)) << names;
+    EXPECT_NE(ack.error().message().find(names), std::string::npos)
+        << "'" << ack.error().message() << "' does not name '" << names << "'";
+  };
+  Episode good = episode(3);
+  Episode bad = good;
+  bad.actions[1] = 3;
+  refused({bad}, "episode 0: actions[1] = 3 outside [0, 3)");
+  bad.actions[1] = -1;
+  refused({good, bad}, "episode 1: actions[1] = -1");  // a good and a bad: refused whole
+  bad = good;
+  bad.observation_size = 8;
+  bad.observations.resize(4 * 8);
+  refused({bad}, "observation_size 8");
+  refused({episode(201)}, "exceeds the domain's limit of 200");
+  bad = good;
+  bad.params[4] = 1e30f;
+  refused({bad}, "params[4]");
+  bad = good;
+  bad.rewards[2] = std::nan("");
+  refused({bad}, "rewards[2] is nan");
+  bad = good;
+  bad.score_size = 3;
+  bad.scores.assign(9, 0.0f);
+  refused({bad}, "score_size 3");
+  refused({good}, "actor_id is 200 bytes", std::string(200, 'x'));
+  // Nothing of the above was stored; good episodes are, and updates start (threshold 200).
+  auto s = c.Status();
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->episodes_received(), 0u);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(submit({episode(50)}).accepted());
+  EXPECT_TRUE(c.WaitFor([](const v1::LearnerStatusResponse& st) { return st.updates() >= 40; },
+                        absl::Seconds(60)))
+      << ReadFileOrEmpty(c.Log("learner"));
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+  s = c.Status();
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->episodes_received(), 5u);
+  EXPECT_EQ(s->steps_received(), 250u);
+  std::map<std::string, uint64_t> errors;
+  for (const auto& e : s->errors()) errors[e.kind()] = e.count();
+  EXPECT_EQ(errors["episode_action"], 2u);
+  EXPECT_EQ(errors["episode_shape"], 2u);
+  EXPECT_EQ(errors["episode_length"], 1u);
+  EXPECT_EQ(errors["episode_value"], 2u);
+  EXPECT_EQ(errors["bad_actor_id"], 1u);
+  EXPECT_TRUE(c.learner_.running());
 }
 
 // With a token every service refuses anonymous callers, and actors holding the token train.

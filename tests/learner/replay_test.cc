@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 
 #include "absl/strings/match.h"
@@ -31,6 +32,7 @@ ReplayConfig Config(int64_t capacity, double gamma = 0.5) {
   c.capacity = capacity;
   c.observation_size = 2;
   c.parameter_size = 1;
+  c.num_actions = 2;
   c.gamma = gamma;
   return c;
 }
@@ -92,6 +94,41 @@ TEST(ReplayMemory, RejectsMalformedEpisodes) {
   EXPECT_EQ(m.size(), 0);
 }
 
+// The receiver's own limits: action index range, length, magnitudes, shapes — each refused
+// with a message naming the field, and nothing stored.
+TEST(ReplayMemory, RejectsEpisodesOutsideTheDomain) {
+  ReplayConfig c = Config(50);
+  c.max_episode_length = 4;
+  ReplayMemory m(c);
+  auto refused = [&](const Episode& e, const std::string& names) {
+    absl::Status s = m.InsertEpisode(e);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << names;
+    EXPECT_TRUE(absl::StrContains(s.message(), names)) << s.message();
+  };
+  Episode e = MakeEpisode({1, 2, 3}, true);
+  e.actions[2] = 2;  // K = 2
+  refused(e, "actions[2] = 2 outside [0, 2)");
+  e.actions[2] = -1;
+  refused(e, "actions[2] = -1");
+  refused(MakeEpisode({1, 1, 1, 1, 1}, true), "exceeds the domain's limit of 4");
+  e = MakeEpisode({1, 2}, true);
+  e.params[1] = 1e30f;
+  refused(e, "params[1]");
+  e = MakeEpisode({1, 2}, true);
+  e.observations[3] = std::numeric_limits<float>::infinity();
+  refused(e, "observations[3] is inf");
+  e = MakeEpisode({1, 2}, true);
+  e.rewards[0] = -1e7;
+  refused(e, "rewards[0]");
+  refused(MakeEpisode({1, 2}, true, 2, 2), "parameter_size 2");
+  EXPECT_EQ(m.size(), 0);
+  // At the limits: accepted.
+  e = MakeEpisode({1, 1, 1, 1}, true);
+  e.params[0] = static_cast<float>(kMaxEpisodeValueMagnitude);
+  EXPECT_TRUE(m.InsertEpisode(e).ok());
+  EXPECT_EQ(m.size(), 4);
+}
+
 TEST(ReplayMemory, SamplingIsUniformWithReplacement) {
   // 10 slots, 200 000 draws: each count within 3% of 20 000 (≈ 4.5 standard deviations).
   ReplayMemory m(Config(10));
@@ -129,6 +166,7 @@ TEST(ReplayMemory, ReturnsMatchTheReferenceNStepReturns) {
     ReplayConfig c;
     c.capacity = static_cast<int64_t>(rewards.size());
     c.observation_size = 1;
+    c.num_actions = 1;
     c.gamma = testing::Num(Obj(root, "config"), "gamma");
     c.first_return_zero = true;
     ReplayMemory m(c);

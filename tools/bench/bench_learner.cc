@@ -55,6 +55,7 @@ void BM_Update(benchmark::State& state, Shape shape, nets::Algorithm algorithm,
   c.replay.capacity = 4096;
   c.replay.observation_size = static_cast<int32_t>(shape.state_size);
   c.replay.parameter_size = static_cast<int32_t>(c.agent.networks.param_size());
+  c.replay.num_actions = static_cast<int32_t>(shape.param_sizes.size());
   c.replay.score_size = algorithm == nets::Algorithm::kPaddpg
                             ? static_cast<int32_t>(shape.param_sizes.size())
                             : 0;
