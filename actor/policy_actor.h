@@ -44,6 +44,9 @@ class PolicyActor {
                std::vector<std::pair<int, EpisodeSummary>>* summaries);
 
   int num_envs() const { return num_envs_; }
+  // Environment `env`'s episode in progress: after Observe, its newest transition is the last
+  // one (for an environment whose episode just ended, see `finished` instead).
+  const Episode& episode_in_progress(int env) const { return building_[env]; }
   nets::PolicyNetworks& policy() { return policy_; }
 
  private:

@@ -1,6 +1,7 @@
 #include "learner/replay/replay_memory.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
@@ -67,7 +68,6 @@ int64_t ReplayMemory::bytes() const {
 absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
   RETURN_IF_ERROR(ValidateEpisode(e, config_.limits()));
   const int64_t t_len = e.length();
-  const int s = config_.observation_size, p = config_.parameter_size, k = config_.score_size;
   // Monte-Carlo returns of the scaled rewards, backwards in double (as the reference):
   // G_{T-1} = r_{T-1}, G_t = r_t + γ·G_{t+1}; stored as float32.
   std::vector<double> g(t_len);
@@ -76,23 +76,44 @@ absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
   for (int64_t t = t_len - 2; t >= 0; --t) g[t] = e.rewards[t] * scale + config_.gamma * g[t + 1];
   if (config_.first_return_zero && t_len >= 2) g[0] = 0.0;
   for (int64_t t = 0; t < t_len; ++t) {
-    const int64_t i = next_;
-    std::memcpy(&states_[i * s], &e.observations[t * s], s * sizeof(float));
-    std::memcpy(&next_states_[i * s], &e.observations[(t + 1) * s], s * sizeof(float));
-    if (p) std::memcpy(&params_[i * p], &e.params[t * p], p * sizeof(float));
-    if (k) std::memcpy(&scores_[i * k], &e.scores[t * k], k * sizeof(float));
-    actions_[i] = e.actions[t];
-    rewards_[i] = static_cast<float>(e.rewards[t] * scale);
     const bool last = t == t_len - 1;
-    bool terminal = last && (e.terminal || config_.truncation_as_terminal);
-    if (config_.store_all_nonterminal) terminal = false;
-    terminals_[i] = terminal ? 1.0f : 0.0f;
-    returns_[i] = static_cast<float>(g[t]);
-    next_ = (next_ + 1) % config_.capacity;
-    size_ = std::min(size_ + 1, config_.capacity);
-    ++inserted_;
+    Store(e, t, last && (e.terminal || config_.truncation_as_terminal), g[t]);
   }
   return absl::OkStatus();
+}
+
+absl::Status ReplayMemory::InsertTransition(const Episode& e, int64_t t, bool ended) {
+  const int s = config_.observation_size, p = config_.parameter_size, k = config_.score_size;
+  if (e.observation_size != s || e.parameter_size != p || e.score_size != k || t < 0 ||
+      t >= e.length() || e.observations.size() < static_cast<size_t>((t + 2) * s) ||
+      e.params.size() < static_cast<size_t>((t + 1) * p) ||
+      e.scores.size() < static_cast<size_t>((t + 1) * k) || e.rewards.size() <= static_cast<size_t>(t)) {
+    return absl::InvalidArgumentError(absl::StrCat("transition ", t, " is not in the episode"));
+  }
+  if (e.actions[t] < 0 || e.actions[t] >= config_.num_actions) {
+    return absl::InvalidArgumentError(absl::StrCat("actions[", t, "] = ", e.actions[t],
+                                                   " outside [0, ", config_.num_actions, ")"));
+  }
+  if (!std::isfinite(e.rewards[t])) return absl::InvalidArgumentError("reward is not finite");
+  Store(e, t, ended && (e.terminal || config_.truncation_as_terminal), 0.0);
+  return absl::OkStatus();
+}
+
+void ReplayMemory::Store(const Episode& e, int64_t t, bool terminal, double mc_return) {
+  const int s = config_.observation_size, p = config_.parameter_size, k = config_.score_size;
+  const int64_t i = next_;
+  std::memcpy(&states_[i * s], &e.observations[t * s], s * sizeof(float));
+  std::memcpy(&next_states_[i * s], &e.observations[(t + 1) * s], s * sizeof(float));
+  if (p) std::memcpy(&params_[i * p], &e.params[t * p], p * sizeof(float));
+  if (k) std::memcpy(&scores_[i * k], &e.scores[t * k], k * sizeof(float));
+  actions_[i] = e.actions[t];
+  rewards_[i] = static_cast<float>(e.rewards[t] * config_.reward_scale);
+  if (config_.store_all_nonterminal) terminal = false;
+  terminals_[i] = terminal ? 1.0f : 0.0f;
+  returns_[i] = static_cast<float>(mc_return);
+  next_ = (next_ + 1) % config_.capacity;
+  size_ = std::min(size_ + 1, config_.capacity);
+  ++inserted_;
 }
 
 void ReplayMemory::EnsureBatch(int64_t b, Batch* out) const {

@@ -54,6 +54,13 @@ class ReplayMemory {
   // Validates the episode against limits() (InvalidArgument, nothing stored), then appends its transitions, overwriting the oldest when full.
   absl::Status InsertEpisode(const Episode& episode);
 
+  // Appends transition t of `episode` (which may still be in progress) as it happens: the
+  // reference's per-step loop. `ended`: t is the episode's last transition and the episode is
+  // over (its `terminal` flag then applies). The Monte-Carlo return is not known yet and is
+  // stored as 0, so this is only for one-step targets (β = 0). The episode is the caller's
+  // own (single process); only transition t's action and values are checked here.
+  absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
+
   int64_t size() const { return size_; }
   int64_t capacity() const { return config_.capacity; }
   int64_t inserted_total() const { return inserted_; }
@@ -72,6 +79,8 @@ class ReplayMemory {
 
  private:
   void EnsureBatch(int64_t b, Batch* out) const;
+  // Writes one transition into the next slot.
+  void Store(const Episode& e, int64_t t, bool terminal, double mc_return);
 
   ReplayConfig config_;
   int64_t size_ = 0, next_ = 0, inserted_ = 0;

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "actor/policy_actor.h"
 #include "common/nets/network_options.h"
@@ -56,6 +57,20 @@ absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options) {
   t.core.replay.max_episode_length = probe->spec().max_episode_steps();
   RETURN_IF_ERROR(RateLimitFrom(r, &t.core));
   ASSIGN_OR_RETURN(t.exploration, actor::ExplorationConfigFrom(r));
+  ASSIGN_OR_RETURN(std::string insert, r.String("replay_insert", "auto"));
+  if (insert == "auto") {
+    t.per_step = t.core.agent.beta == 0.0;
+  } else if (insert == "step" || insert == "episode") {
+    t.per_step = insert == "step";
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "option 'replay_insert': '", insert, "' is not auto, step or episode"));
+  }
+  if (t.per_step && t.core.agent.beta != 0.0) {
+    return absl::InvalidArgumentError(
+        "replay_insert = step needs one-step targets (beta = 0); mixed n-step targets need "
+        "whole episodes");
+  }
   RETURN_IF_ERROR(r.CheckAllUsed());
   RETURN_IF_ERROR(t.core.Validate());
   return t;
@@ -86,7 +101,8 @@ absl::StatusOr<actor::EvaluationResult> Trainer::Evaluate(int episodes) {
 
 absl::Status Trainer::Train(
     double progress_every_s, const std::function<void(const TrainProgress&)>& on_progress,
-    const std::function<void(const TrainProgress&, const actor::EvaluationResult&)>& on_eval) {
+    const std::function<void(const TrainProgress&, const actor::EvaluationResult&)>& on_eval,
+    const std::function<void(const EpisodeRecord&)>& on_episode) {
   // In one process the actor acts with the learner's online networks themselves.
   actor::PolicyActor acting(core_->agent().online(), env_->opened(), config_.exploration,
                             config_.seed + 17);
@@ -96,6 +112,7 @@ absl::Status Trainer::Train(
   v1::StepResponse response;
   std::vector<Episode> finished;
   std::vector<std::pair<int, actor::EpisodeSummary>> summaries;
+  std::vector<int> finished_of_env(acting.num_envs(), -1);
   const absl::Time start = absl::Now();
   absl::Time last_report = start;
   auto report = [&] {
@@ -108,29 +125,57 @@ absl::Status Trainer::Train(
         : std::accumulate(recent_goal.begin(), recent_goal.end(), 0.0) / recent_goal.size();
     if (on_progress) on_progress(p);
   };
+  // The reference's order of events (run_*_pdqn.py with PDQNAgent.step): act; step; choose the
+  // next action with the current weights; store; update; ε moves at each episode's end.
+  p.epsilon = config_.exploration.epsilon.Value(0);
+  acting.Act(p.epsilon, &request);
   while (p.episodes < config_.episodes) {
-    p.epsilon = config_.exploration.epsilon.Value(p.episodes);
-    acting.Act(p.epsilon, &request);
     RETURN_IF_ERROR(env_->Step(request, &response));
     p.steps += acting.num_envs();
     finished.clear();
     summaries.clear();
     RETURN_IF_ERROR(acting.Observe(response, &finished, &summaries));
-    for (size_t i = 0; i < finished.size() && p.episodes < config_.episodes; ++i) {
-      RETURN_IF_ERROR(core_->InsertEpisode(finished[i]));
-      ++p.episodes;
-      recent_return.push_back(summaries[i].second.episode_return);
-      recent_goal.push_back(summaries[i].second.goal ? 1.0 : 0.0);
+    // Episodes that ended count towards the budget (the first ones, if more end than fit).
+    const int64_t before = p.episodes;
+    const size_t counted =
+        std::min<size_t>(finished.size(), static_cast<size_t>(config_.episodes - before));
+    const double played_with = p.epsilon;
+    p.episodes += static_cast<int64_t>(counted);
+    p.epsilon = config_.exploration.epsilon.Value(p.episodes);
+    if (p.episodes < config_.episodes) acting.Act(p.epsilon, &request);
+    if (config_.per_step) {
+      std::fill(finished_of_env.begin(), finished_of_env.end(), -1);
+      for (size_t i = 0; i < finished.size(); ++i) finished_of_env[summaries[i].first] = static_cast<int>(i);
+      for (int env = 0; env < acting.num_envs(); ++env) {
+        const int f = finished_of_env[env];
+        const Episode& e = f >= 0 ? finished[f] : acting.episode_in_progress(env);
+        RETURN_IF_ERROR(core_->InsertTransition(e, e.length() - 1, /*ended=*/f >= 0));
+        core_->RunOwedUpdates();
+      }
+    } else {
+      for (size_t i = 0; i < counted; ++i) {
+        RETURN_IF_ERROR(core_->InsertEpisode(finished[i]));
+        core_->RunOwedUpdates();
+      }
+    }
+    for (size_t i = 0; i < counted; ++i) {
+      const actor::EpisodeSummary& s = summaries[i].second;
+      recent_return.push_back(s.episode_return);
+      recent_goal.push_back(s.goal ? 1.0 : 0.0);
       if (recent_return.size() > 100) {
         recent_return.pop_front();
         recent_goal.pop_front();
       }
-      core_->RunOwedUpdates();
-      if (config_.eval_every > 0 && p.episodes % config_.eval_every == 0 &&
-          p.episodes < config_.episodes) {
-        ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
-        if (on_eval) on_eval(p, e);
+      if (on_episode) {
+        on_episode(EpisodeRecord{before + static_cast<int64_t>(i) + 1, s.episode_return, s.length,
+                                 s.goal, played_with});
       }
+    }
+    if (config_.eval_every > 0 && counted > 0 &&
+        before / config_.eval_every != p.episodes / config_.eval_every &&
+        p.episodes < config_.episodes) {
+      ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
+      if (on_eval) on_eval(p, e);
     }
     if (absl::Now() - last_report >= absl::Seconds(progress_every_s)) {
       last_report = absl::Now();

@@ -26,6 +26,11 @@ struct TrainerConfig {
   int eval_every = 0;        // episodes between periodic evaluations (0 = none)
   int periodic_eval_episodes = 100;
   int eval_envs = 100;
+  // true: each transition enters the replay as it happens and the owed updates run after every
+  // action (the reference's PDQNAgent.step loop; one-step targets only). false: whole episodes
+  // are inserted when they end, then their updates run (needed for mixed n-step targets).
+  // Key `replay_insert` = auto (step when beta = 0, else episode) | step | episode.
+  bool per_step = true;
   LearnerCoreConfig core;
   actor::ExplorationConfig exploration;
 };
@@ -33,6 +38,15 @@ struct TrainerConfig {
 // Builds the whole config from preset options (see deploy/configs/README.md); the domain is
 // opened once to size the networks. Unknown keys are an error.
 absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options);
+
+// One finished training episode, in the order episodes are counted.
+struct EpisodeRecord {
+  int64_t index = 0;  // 1-based
+  double episode_return = 0.0;
+  int length = 0;
+  bool goal = false;
+  double epsilon = 0.0;  // ε it was played with (at its last action)
+};
 
 struct TrainProgress {
   int64_t episodes = 0, steps = 0, updates = 0;
@@ -50,7 +64,8 @@ class Trainer {
   absl::Status Train(double progress_every_s,
                      const std::function<void(const TrainProgress&)>& on_progress,
                      const std::function<void(const TrainProgress&,
-                                              const actor::EvaluationResult&)>& on_eval = {});
+                                              const actor::EvaluationResult&)>& on_eval = {},
+                     const std::function<void(const EpisodeRecord&)>& on_episode = {});
   // Greedy evaluation on environments seeded apart from the training ones.
   absl::StatusOr<actor::EvaluationResult> Evaluate(int episodes);
 

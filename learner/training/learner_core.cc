@@ -41,6 +41,17 @@ absl::Status LearnerCore::InsertEpisode(const Episode& episode) {
   return absl::OkStatus();
 }
 
+absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bool ended) {
+  if (config_.agent.beta != 0.0) {
+    return absl::FailedPreconditionError(
+        "per-step insertion needs one-step targets (beta = 0): the Monte-Carlo return of a "
+        "transition is known only when its episode ends");
+  }
+  RETURN_IF_ERROR(replay_.InsertTransition(episode, t, ended));
+  if (ended) ++episodes_;
+  return absl::OkStatus();
+}
+
 bool LearnerCore::ready() const {
   const int64_t start = std::max<int64_t>(config_.agent.batch_size, config_.initial_memory_threshold);
   return replay_.size() > 0 && transitions_inserted() >= start;

@@ -34,6 +34,8 @@ class LearnerCore {
   LearnerCore(const LearnerCoreConfig& config, torch::Device device);
 
   absl::Status InsertEpisode(const Episode& episode);
+  // The per-step path (one-step targets only): transition t of an episode, as it happens.
+  absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
   // Updates the rate limiter allows now (free-running: 1 whenever the threshold is met).
   int64_t UpdatesOwed() const;
   bool ready() const;  // threshold met and replay non-empty

@@ -50,9 +50,8 @@ TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
   // Greedy, no exploration, 200 episodes on evaluation seeds. A uniformly random policy
   // scores 0.156 on Platform (mpdqn-rollout, 3000 episodes; standard error of a 200-episode
   // mean ≈ 0.01); after these few seconds of training the agent must score at least 0.3. The
-  // run is deterministic from its seed: this preset at 3000 episodes scored 0.774, 0.211,
-  // 0.525, 0.838 and 1.000 for seeds 1–5 (mpdqn-train, same evaluation), so the test's seed 3
-  // is a typical one, not the best; the full preset reaches 0.99 after 2000 episodes.
+  // run is deterministic from its seed: seed 3 scores 0.803 with the per-step loop (0.525 with
+  // the former whole-episode loop, whose seeds 1–5 scored 0.774, 0.211, 0.525, 0.838, 1.000).
   auto eval = trainer->Evaluate(200);
   ASSERT_TRUE(eval.ok()) << eval.status();
   std::cout << "greedy return after 3000 episodes: " << eval->mean_return << "\n";
@@ -60,6 +59,48 @@ TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
   // The reference's ratio: one update per transition from the threshold on.
   const LearnerCore& core = trainer->core();
   EXPECT_EQ(core.updates(), core.transitions_inserted() - 200 + 1);
+}
+
+// The reference's order of events (run_platform_pdqn.py + PDQNAgent.step/end_episode): every
+// transition enters the replay as it happens (per-step insertion, the default for one-step
+// presets), one update follows each stored transition from the threshold on, and episode i is
+// played with ε(i − 1) (ε moves at episode ends). Whole-episode insertion keeps the same
+// counts at every episode end.
+TEST(Trainer, FollowsTheReferenceOrderOfEvents) {
+  nets::ConfigureTorchRuntime(1);
+  for (const char* insert : {"auto", "episode"}) {
+    OptionMap o = PlatformPreset();
+    o["episodes"] = "150";
+    o["replay_insert"] = insert;
+    auto config = TrainerConfigFrom(o);
+    ASSERT_TRUE(config.ok()) << config.status();
+    EXPECT_EQ(config->per_step, std::string(insert) == "auto");
+    auto trainer = Trainer::Create(*config, torch::kCPU).value();
+    int64_t transitions = 0, seen = 0;
+    const LearnerCore& core = trainer->core();
+    auto on_episode = [&](const EpisodeRecord& r) {
+      ++seen;
+      transitions += r.length;
+      EXPECT_EQ(r.index, seen);
+      EXPECT_DOUBLE_EQ(r.epsilon, config->exploration.epsilon.Value(r.index - 1)) << r.index;
+      EXPECT_EQ(core.transitions_inserted(), transitions) << insert << " episode " << r.index;
+      EXPECT_EQ(core.updates(), std::max<int64_t>(0, transitions - 200 + 1))
+          << insert << " episode " << r.index;
+    };
+    ASSERT_TRUE(trainer->Train(1e9, nullptr, {}, on_episode).ok());
+    EXPECT_EQ(seen, 150);
+    EXPECT_GT(core.updates(), 0);
+  }
+  // Per-step insertion cannot serve mixed n-step targets (their returns need the whole episode).
+  OptionMap o = PlatformPreset();
+  o["beta"] = "0.5";
+  auto config = TrainerConfigFrom(o);
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_FALSE(config->per_step);
+  o["replay_insert"] = "step";
+  EXPECT_EQ(TrainerConfigFrom(o).status().code(), absl::StatusCode::kInvalidArgument);
+  o["replay_insert"] = "sometimes";
+  EXPECT_EQ(TrainerConfigFrom(o).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 // Same seed, same run: two trainers end with bit-identical weights (and a different seed

@@ -21,6 +21,8 @@ ABSL_FLAG(std::string, set, "", "Overrides, 'key=value,key=value' (applied after
 ABSL_FLAG(int64_t, seed, -1, "Run seed (overrides the preset's `seed`).");
 ABSL_FLAG(int64_t, episodes, -1, "Training episodes (overrides the preset's `episodes`).");
 ABSL_FLAG(std::string, metrics, "", "Append JSON-lines metrics (progress, evaluations) here.");
+ABSL_FLAG(bool, episode_metrics, false,
+          "Also write one 'episode' record per training episode (return, length, goal, ε) to --metrics.");
 ABSL_FLAG(std::string, save, "", "Write the final agent checkpoint here.");
 ABSL_FLAG(std::string, load, "", "Start from this agent checkpoint.");
 ABSL_FLAG(std::string, device, "auto", "auto, cpu or cuda.");
@@ -99,13 +101,22 @@ absl::Status Run() {
                  p.episodes, e.episodes, e.mean_return, e.p_goal);
     emit(EvalJson("periodic_eval", p, e));
   };
+  std::function<void(const learner::EpisodeRecord&)> on_episode;
+  if (absl::GetFlag(FLAGS_episode_metrics)) {
+    on_episode = [&](const learner::EpisodeRecord& r) {
+      emit(absl::StrFormat(
+          "{\"kind\":\"episode\",\"episode\":%d,\"return\":%.6f,\"length\":%d,\"goal\":%d,"
+          "\"epsilon\":%.5f}",
+          r.index, r.episode_return, r.length, r.goal ? 1 : 0, r.epsilon));
+    };
+  }
   learner::TrainProgress last;
   RETURN_IF_ERROR(trainer->Train(absl::GetFlag(FLAGS_progress_every_s),
                                  [&](const learner::TrainProgress& p) {
                                    last = p;
                                    on_progress(p);
                                  },
-                                 on_eval));
+                                 on_eval, on_episode));
   spdlog::info("training done: {} episodes, {} steps, {} updates in {:.1f} s", last.episodes,
                last.steps, last.updates, last.elapsed_s);
   if (!absl::GetFlag(FLAGS_save).empty()) {
