@@ -2,6 +2,8 @@
 // the domain parity tests (every golden draw); these check the pieces in isolation.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -28,18 +30,33 @@ TEST(Sha512, KnownVectors) {
   EXPECT_EQ(Hex(Sha512("", 0)),
             "cf83e1357eefb8bdf1542850d66d8007d620e4050b5715dc83f4a921d36ce9ce"
             "47d0d13c5d85f2b0ff8318d2877eec2f63b931bd47417a81a538327af927da3e");
-  // Two-block message (112 bytes of input forces a second padding block).
+  // Two-block messages (112 bytes of input force a second padding block): FIPS 180-2's
+  // 896-bit vector, and 112 × 'a' (Python's hashlib.sha512).
+  const std::string fips =
+      "abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmnhijklmnoijklmnopjklmnopqklmnopqr"
+      "lmnopqrsmnopqrstnopqrstu";
+  ASSERT_EQ(fips.size(), 112u);
+  EXPECT_EQ(Hex(Sha512(fips.data(), fips.size())),
+            "8e959b75dae313da8cf4f72814fc143f8f7779c6eb9f7fa17299aeadb6889018"
+            "501d289e4900f7e4331b99dec4b5433ac7d329eeb6dd26545e96e55b874be909");
   const std::string long_msg(112, 'a');
-  EXPECT_EQ(Hex(Sha512(long_msg.data(), long_msg.size())).size(), 128u);
+  EXPECT_EQ(Hex(Sha512(long_msg.data(), long_msg.size())),
+            "c01d080efd492776a1c43bd23dd99d0a2e626d481e16782e75d54c2503b5dc32"
+            "bd05f0f1ba33e568b88fd2d970929b719ecbb152f58f130a407c8830604b70ca");
 }
 
-TEST(NumpyRandomState, GymSeedKeyHasOneOrTwoWords) {
-  for (uint64_t seed : {0ull, 1ull, 42ull, 1000ull, 18446744073709551615ull}) {
-    auto key = NumpyRandomState::GymSeedKey(seed);
-    EXPECT_GE(key.size(), 1u);
-    EXPECT_LE(key.size(), 2u);
-  }
-  EXPECT_NE(NumpyRandomState::GymSeedKey(1), NumpyRandomState::GymSeedKey(2));
+// gym 0.10.5's seeding.np_random(seed) key: _int_list_from_bigint(hash_seed(seed)), values
+// computed in Python (hashlib; the first 8 digest bytes as a little-endian integer, split into
+// 32-bit words, least significant first).
+TEST(NumpyRandomState, GymSeedKeyKnownAnswers) {
+  const std::vector<std::pair<uint64_t, std::vector<uint32_t>>> known = {
+      {0ull, {547404849u, 309914516u}},
+      {1ull, {2739863373u, 598274112u}},
+      {42ull, {3917269561u, 1772078828u}},
+      {1000ull, {1725835026u, 1412043422u}},
+      {18446744073709551615ull, {40377643u, 2134744029u}},
+  };
+  for (const auto& [seed, key] : known) EXPECT_EQ(NumpyRandomState::GymSeedKey(seed), key) << seed;
 }
 
 TEST(NumpyRandomState, SameKeySameStreamDifferentKeyDifferentStream) {

@@ -10,3 +10,10 @@ mpdqn_domain_test(goal_parity_test)
 mpdqn_domain_test(conformance_test)
 mpdqn_domain_test(hfo_parity_test)
 mpdqn_domain_test(hfo_test)
+
+# The per-case tests above are the golden files present when the build discovered them. These
+# run each parity binary whole, over the files present at run time, so a golden folder with
+# other files (unseen data) is tested case by case and never filtered down to nothing.
+foreach(name platform_parity_test goal_parity_test hfo_parity_test)
+  add_test(NAME ${name}.every_golden_file COMMAND ${name})
+endforeach()

@@ -231,7 +231,11 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
         errors.push_back(absl::StrCat("status: got ", domains::hfo::StatusName(status), " want ",
                                       Str(rec, "status_name")));
       }
-      if (terminal && domain.cycles() == 4) {
+      if (terminal && domain.cycles() != 4) {
+        // HFO's three hidden no-op cycles follow every episode end (spec §5.3).
+        errors.push_back(absl::StrCat(where, ": terminal step simulated ", domain.cycles(),
+                                      " cycles, want 4 (3 hidden)"));
+      } else if (terminal) {
         const ListValue& hidden = Field(rec, "gt_hidden").list_value();
         for (int i = 0; i < 3; ++i) {
           CompareState(absl::StrCat(where, " hidden[", i, "]"),

@@ -2,6 +2,9 @@
 add_executable(agent_parity_test agent_parity_test.cc)
 target_link_libraries(agent_parity_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
 gtest_discover_tests(agent_parity_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+# Every golden file present at run time, whatever the build discovered (see tests/domains).
+add_test(NAME agent_parity_test.every_golden_file COMMAND agent_parity_test)
+set_tests_properties(agent_parity_test.every_golden_file PROPERTIES TIMEOUT 900)
 
 add_executable(learner_test nets_test.cc replay_test.cc dense_test.cc)
 target_link_libraries(learner_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
