@@ -27,7 +27,22 @@ find_package(absl REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
+# LibTorch: Debian's libtorch-dev (CPU) unless MPDQN_TORCH_PREFIX (CMake or environment) names
+# another, e.g. a CUDA build inside a pip torch: python3 -c 'import torch; print(torch.utils.cmake_prefix_path)'
+set(MPDQN_TORCH_PREFIX "$ENV{MPDQN_TORCH_PREFIX}" CACHE PATH "LibTorch prefix (empty: the system's)")
+if(MPDQN_TORCH_PREFIX)
+  list(PREPEND CMAKE_PREFIX_PATH "${MPDQN_TORCH_PREFIX}")
+endif()
 find_package(Torch REQUIRED)
+message(STATUS "mpdqn: LibTorch ${Torch_VERSION} from ${Torch_DIR}")
+# Every other library here (gRPC, protobuf, abseil, spdlog from Debian) uses the C++11 string
+# ABI; a LibTorch built with the old one cannot share std::string with them in one binary.
+if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
+  message(FATAL_ERROR
+    "LibTorch at ${Torch_DIR} was built with -D_GLIBCXX_USE_CXX11_ABI=0, but Debian's gRPC, "
+    "protobuf and abseil use the C++11 ABI. Use a cxx11-ABI LibTorch (the 'cxx11 ABI' LibTorch "
+    "archive, or a pip torch for which torch.compiled_with_cxx11_abi() is True).")
+endif()
 
 include(cmake/mpdqn_proto.cmake)
 

@@ -3,7 +3,9 @@
 #   tools/setup.sh            install missing packages (apt-get as root, else sudo), configure, build
 # Idempotent: installed packages are skipped and the build is incremental (ccache when present).
 # Environment: MPDQN_BUILD_DIR (default build), MPDQN_BUILD_TYPE (default Release),
-#              MPDQN_JOBS (default: number of cores).
+#              MPDQN_JOBS (default: number of cores), MPDQN_TORCH_PREFIX (another LibTorch, e.g.
+#              a CUDA one; "pip" = the one inside python3's torch; then libtorch-dev is not
+#              installed — README "Learner on a GPU").
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -15,8 +17,19 @@ packages=(
   libopenblas0-pthread  # optimised BLAS for LibTorch and the kernels (replaces the reference BLAS)
 )
 
+if [[ ${MPDQN_TORCH_PREFIX:-} == pip ]]; then
+  MPDQN_TORCH_PREFIX=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)') || {
+    echo "[setup] error: MPDQN_TORCH_PREFIX=pip, but python3 cannot import torch" >&2; exit 1; }
+fi
+if [[ -n ${MPDQN_TORCH_PREFIX:-} ]]; then
+  export MPDQN_TORCH_PREFIX
+  echo "[setup] LibTorch from MPDQN_TORCH_PREFIX=$MPDQN_TORCH_PREFIX"
+  packages=("${packages[@]/libtorch-dev}")
+fi
+
 missing=()
 for p in "${packages[@]}"; do
+  [[ -n $p ]] || continue
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi
@@ -44,7 +57,10 @@ if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
   command -v ninja >/dev/null && generator=(-G Ninja)
 fi
 echo "[setup] configuring $build_dir"
-cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="${MPDQN_BUILD_TYPE:-Release}" >/dev/null
+torch_prefix=()
+[[ -n ${MPDQN_TORCH_PREFIX:-} ]] && torch_prefix=(-DMPDQN_TORCH_PREFIX="$MPDQN_TORCH_PREFIX")
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="${MPDQN_BUILD_TYPE:-Release}" \
+  "${torch_prefix[@]}" >/dev/null
 echo "[setup] building with $jobs jobs (first build takes a few minutes)"
 start=$(date +%s)
 cmake --build "$build_dir" -j "$jobs"
