@@ -21,6 +21,7 @@
 #include "actor/policy_actor.h"
 #include "actor/remote_environment.h"
 #include "common/config_file.h"
+#include "common/episode_window.h"
 #include "common/grpc/grpc_util.h"
 #include "common/logging.h"
 #include "common/nets/runtime.h"
@@ -321,7 +322,7 @@ class EpisodeSink {
 struct ActorFigures {
   absl::Mutex mu;
   v1::ActorStatusResponse status ABSL_GUARDED_BY(mu);
-  std::deque<std::pair<double, bool>> recent ABSL_GUARDED_BY(mu);
+  EpisodeWindow recent ABSL_GUARDED_BY(mu);
   RateMeter steps;
   const absl::Time start = absl::Now();
 };
@@ -337,14 +338,9 @@ class ActorStatusService final : public v1::ActorService::Service {
     *out = figures_->status;
     out->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - figures_->start));
     out->set_steps_per_second(figures_->steps.PerSecond());
-    double r = 0, g = 0;
-    for (const auto& [ret, goal] : figures_->recent) {
-      r += ret;
-      g += goal;
-    }
     if (!figures_->recent.empty()) {
-      out->set_recent_return(r / figures_->recent.size());
-      out->set_recent_p_goal(g / figures_->recent.size());
+      out->set_recent_return(figures_->recent.mean_return());
+      out->set_recent_p_goal(figures_->recent.p_goal());
     }
     return grpc::Status::OK;
   }
@@ -520,8 +516,8 @@ absl::Status Run() {
           figures.status.set_episodes_rejected(sink.rejected());
           figures.status.set_policy_version(applied_version);
           figures.status.set_epsilon(eval ? 0.0 : epsilon);
-          figures.recent.emplace_back(summaries[i].second.episode_return, summaries[i].second.goal);
-          if (figures.recent.size() > 100) figures.recent.pop_front();
+          figures.recent.Add(summaries[i].second.episode_return, summaries[i].second.goal,
+                             summaries[i].second.length);
         }
         if (eval && episodes % absl::GetFlag(FLAGS_eval_round) == 0) {
           if (!sink.Send()) break;

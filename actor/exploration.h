@@ -8,18 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "absl/status/statusor.h"
-#include "common/options.h"
+#include "common/exploration_config.h"
 
 namespace mpdqn::actor {
 
-// ε(e) = initial − (initial − final)·e/episodes while e < episodes, then final.
-struct EpsilonSchedule {
-  double initial = 1.0;
-  double final = 0.01;
-  int64_t episodes = 1000;
-  double Value(int64_t episode) const;
-};
+// The schedule and config live in common/ (the learner publishes ε too).
+using ::mpdqn::EpsilonSchedule;
+using ::mpdqn::ExplorationConfig;
+using ::mpdqn::ExplorationConfigFrom;
+using ::mpdqn::ParamNoise;
 
 // X ← X + θ(μ − X) + σ·ξ, ξ ~ N(0, I); Sample returns the new X.
 class OrnsteinUhlenbeck {
@@ -34,31 +31,6 @@ class OrnsteinUhlenbeck {
   double theta_, sigma_, mu_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
-
-// How parameters are explored (the paper: OU for Platform and Goal, uniform for HFO).
-enum class ParamNoise {
-  // The actor's parameters plus Ornstein–Uhlenbeck noise on the chosen action's block, for
-  // greedy and random discrete actions alike (a random action keeps the actor's parameters).
-  kOrnsteinUhlenbeck,
-  // A random discrete action gets parameters uniform in [−1, 1]; greedy ones the actor's.
-  kUniform,
-  // Always the actor's parameters.
-  kNone,
-};
-
-struct ExplorationConfig {
-  EpsilonSchedule epsilon;
-  ParamNoise param_noise = ParamNoise::kOrnsteinUhlenbeck;
-  double ou_theta = 0.15, ou_sigma = 1e-4, ou_mu = 0.0;
-  // Reference quirk, off by default: the OU process is never reset (one process over all of
-  // training instead of one per episode).
-  bool ou_never_reset = false;
-  absl::Status Validate() const;
-};
-
-// Reads the exploration keys (epsilon_initial, epsilon_final, epsilon_episodes, param_noise
-// = ou | uniform | none, ou_theta, ou_sigma, ou_mu, compat_ou_never_reset).
-absl::StatusOr<ExplorationConfig> ExplorationConfigFrom(OptionReader& options);
 
 // Per-environment exploration state for N environments.
 class Explorer {

@@ -1,6 +1,6 @@
 # mpdqn::common — status macros, logging, options, the reference RNG. Pure C++ (no torch, no
 # gRPC); gRPC helpers live in common/grpc, torch models in common/nets.
-add_library(mpdqn_common STATIC config_file.cc episode.cc logging.cc numpy_random.cc options.cc rate_meter.cc signals.cc)
+add_library(mpdqn_common STATIC config_file.cc episode.cc exploration_config.cc logging.cc numpy_random.cc options.cc rate_meter.cc signals.cc)
 add_library(mpdqn::common ALIAS mpdqn_common)
 target_include_directories(mpdqn_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpdqn_common PUBLIC absl::status absl::statusor absl::strings absl::time absl::synchronization

@@ -40,6 +40,4 @@ int WaitForTerminationSignal() {
   return g_signal.load();
 }
 
-bool TerminationRequested() { return g_signal.load() != 0; }
-
 }  // namespace mpdqn

@@ -8,7 +8,5 @@ namespace mpdqn {
 void InstallTerminationHandler();
 // Blocks until SIGINT or SIGTERM arrives; returns the signal number.
 int WaitForTerminationSignal();
-// True once a termination signal arrived.
-bool TerminationRequested();
 
 }  // namespace mpdqn

@@ -35,7 +35,7 @@ int Fail(const absl::Status& s) {
 
 int main(int argc, char** argv) {
   mpdqn::InstallTerminationHandler();
-  absl::SetProgramUsageMessage("Serves Platform / Goal environments over gRPC.\n  mpdqn-env-server --port 50051");
+  absl::SetProgramUsageMessage("Serves the registered domains (Platform, Goal, Half Field Offense) over gRPC.\n  mpdqn-env-server --port 50051");
   absl::ParseCommandLine(argc, argv);
   if (auto s = mpdqn::InitLogging(absl::GetFlag(FLAGS_log_level)); !s.ok()) return Fail(s);
 

@@ -1,4 +1,4 @@
-# learner/: replay memory, agents (and, later, the learner service and binary).
+# learner/: replay memory, agents, LearnerCore, the single-process trainer, the learner service.
 add_subdirectory(replay)
 add_subdirectory(agents)
 add_subdirectory(training)

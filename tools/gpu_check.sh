@@ -50,10 +50,17 @@ echo "gpu_check: LibTorch from $MPDQN_TORCH_PREFIX"
 build=${MPDQN_BUILD_DIR:-build-gpu}
 start=$SECONDS
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMPDQN_TORCH_PREFIX="$MPDQN_TORCH_PREFIX" >/dev/null
-cmake --build "$build" -j "${MPDQN_JOBS:-$(nproc)}" --target mpdqn-bench-learner mpdqn-train
+cmake --build "$build" -j "${MPDQN_JOBS:-$(nproc)}" --target mpdqn-bench-learner mpdqn-train agent_parity_test
 record "{\"kind\":\"build\",\"seconds\":$((SECONDS - start)),\"gpu\":\"$gpu\",\"torch\":\"$MPDQN_TORCH_PREFIX\",\"commit\":\"$(git rev-parse --short HEAD 2>/dev/null || echo unknown)\"}"
 
-# 4. Updates per second on cuda and cpu, same run.
+# 4. Agent parity on the GPU.
+parity=pass
+MPDQN_TEST_DEVICE=cuda "$build/tests/learner/agent_parity_test" >"$out.parity.log" 2>&1 || parity=fail
+worst=$(grep -o 'worst error / tolerance = [0-9.e+-]*' "$out.parity.log" | awk '{print $NF}' | sort -g | tail -1)
+record "{\"kind\":\"parity\",\"device\":\"cuda\",\"result\":\"$parity\",\"worst_error_over_tolerance\":${worst:-null}}"
+echo "gpu_check: agent parity on cuda: $parity (worst error/tolerance ${worst:-?}; log $out.parity.log)"
+
+# 5. Updates per second on cuda and cpu, same run.
 "$build/tools/bench/mpdqn-bench-learner" --benchmark_min_time="$bench_min_time" \
   --benchmark_format=json --benchmark_out="$out.bench.json" --benchmark_out_format=json >/dev/null
 python3 - "$out.bench.json" >>"$out" <<'EOF'
@@ -67,7 +74,7 @@ for line in sys.stdin:
     r = json.loads(line)
     print("gpu_check: %-40s %9.0f updates/s" % (r["name"], r["updates_per_s"]))'
 
-# 5. Platform MP-DQN on the GPU.
+# 6. Platform MP-DQN on the GPU.
 "$build/tools/train/mpdqn-train" --config deploy/configs/platform_mpdqn.conf --device cuda \
   --episodes "$episodes" --metrics "$out.train.jsonl" --progress_every_s 30 | tee "$out.train.out"
 final=$(grep '"final_eval"' "$out.train.jsonl" | tail -1)

@@ -40,7 +40,6 @@ class FlatParameters {
 
   torch::Tensor data_, grad_, frozen_data_;
   std::vector<torch::Tensor> trainable_, frozen_;
-  std::vector<torch::Tensor> grad_views_;
 };
 
 // θ' ← τ·θ + (1 − τ)·θ' on every parameter (frozen included), flat where possible.

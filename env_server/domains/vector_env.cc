@@ -102,7 +102,6 @@ absl::Status VectorEnv::Step(absl::Span<const int> actions, absl::Span<const flo
     float* obs = observations + i * n;
     for (int j = 0; j < n; ++j) obs[j] = static_cast<float>(scratch_[j]);
     if (r.outcome.done()) {
-      ++episodes_completed_;
       if (final_observations) {
         for (int j = 0; j < n; ++j) final_observations[i * n + j] = obs[j];
       }

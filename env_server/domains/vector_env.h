@@ -54,7 +54,6 @@ class VectorEnv {
                     float* observations, float* final_observations, EnvStep* results,
                     std::string* error_kind = nullptr);
 
-  uint64_t episodes_completed() const { return episodes_completed_; }
 
  private:
   VectorEnv() = default;
@@ -65,7 +64,6 @@ class VectorEnv {
   std::vector<bool> needs_reset_;
   std::vector<double> scratch_;
   bool auto_reset_ = true;
-  uint64_t episodes_completed_ = 0;
 };
 
 }  // namespace mpdqn::domains

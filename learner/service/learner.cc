@@ -193,13 +193,10 @@ absl::Status Learner::Submit(const std::string& actor_id,
     a.last_version = data[i].policy_version();
     if (evaluation) {
       ++eval_episodes_;
-      recent_eval_.emplace_back(episode.undiscounted_return(), data[i].goal_scored(),
-                                episode.length());
-      if (recent_eval_.size() > 100) recent_eval_.pop_front();
+      recent_eval_.Add(episode.undiscounted_return(), data[i].goal_scored(), episode.length());
     } else {
       steps_received_ += episode.length();
-      recent_train_.emplace_back(episode.undiscounted_return(), data[i].goal_scored());
-      if (recent_train_.size() > 100) recent_train_.pop_front();
+      recent_train_.Add(episode.undiscounted_return(), data[i].goal_scored(), episode.length());
     }
   }
   return absl::OkStatus();
@@ -265,24 +262,13 @@ void Learner::FillStatus(v1::LearnerStatusResponse* out) {
     s->set_evaluation(a.evaluation);
   }
   if (!recent_train_.empty()) {
-    double r = 0, g = 0;
-    for (const auto& [ret, goal] : recent_train_) {
-      r += ret;
-      g += goal;
-    }
-    out->set_recent_return(r / recent_train_.size());
-    out->set_recent_p_goal(g / recent_train_.size());
+    out->set_recent_return(recent_train_.mean_return());
+    out->set_recent_p_goal(recent_train_.p_goal());
   }
   if (!recent_eval_.empty()) {
-    double r = 0, g = 0, steps = 0;
-    for (const auto& [ret, goal, length] : recent_eval_) {
-      r += ret;
-      g += goal;
-      if (goal) steps += length;
-    }
-    out->set_eval_return(r / recent_eval_.size());
-    out->set_eval_p_goal(g / recent_eval_.size());
-    out->set_eval_steps_to_goal(g > 0 ? steps / g : 0.0);
+    out->set_eval_return(recent_eval_.mean_return());
+    out->set_eval_p_goal(recent_eval_.p_goal());
+    out->set_eval_steps_to_goal(recent_eval_.steps_to_goal());
   }
   out->set_eval_episodes(eval_episodes_);
   for (const auto& [kind, count] : errors_) {

@@ -14,7 +14,8 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
-#include "actor/exploration.h"
+#include "common/exploration_config.h"
+#include "common/episode_window.h"
 #include "common/rate_meter.h"
 #include "learner/training/learner_core.h"
 #include "mpdqn/v1/learner_service.pb.h"
@@ -23,7 +24,7 @@ namespace mpdqn::learner {
 
 struct LearnerConfig {
   LearnerCoreConfig core;
-  actor::EpsilonSchedule epsilon;  // reported to actors with the global episode count
+  EpsilonSchedule epsilon;  // reported to actors with the global episode count
   std::string domain;              // for status
   int64_t publish_every = 50;      // updates between policy versions
   // Back-pressure: an episode's acknowledgement waits while more than this many updates are
@@ -115,8 +116,8 @@ class Learner {
   };
   absl::Mutex stats_mu_;
   std::map<std::string, ActorInfo> actors_ ABSL_GUARDED_BY(stats_mu_);
-  std::deque<std::pair<double, bool>> recent_train_ ABSL_GUARDED_BY(stats_mu_);
-  std::deque<std::tuple<double, bool, int>> recent_eval_ ABSL_GUARDED_BY(stats_mu_);
+  EpisodeWindow recent_train_ ABSL_GUARDED_BY(stats_mu_);
+  EpisodeWindow recent_eval_ ABSL_GUARDED_BY(stats_mu_);
   uint64_t eval_episodes_ ABSL_GUARDED_BY(stats_mu_) = 0;
   std::map<std::string, uint64_t> errors_ ABSL_GUARDED_BY(stats_mu_);
   std::map<std::string, absl::Time> last_error_log_ ABSL_GUARDED_BY(stats_mu_);

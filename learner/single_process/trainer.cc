@@ -1,12 +1,11 @@
 #include "learner/single_process/trainer.h"
 
-#include <deque>
-#include <numeric>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "actor/policy_actor.h"
+#include "common/episode_window.h"
 #include "common/nets/network_options.h"
 #include "common/status.h"
 #include "learner/agents/agent_options.h"
@@ -107,7 +106,7 @@ absl::Status Trainer::Train(
   actor::PolicyActor acting(core_->agent().online(), env_->opened(), config_.exploration,
                             config_.seed + 17);
   TrainProgress p;
-  std::deque<double> recent_return, recent_goal;
+  EpisodeWindow recent;
   v1::StepRequest request;
   v1::StepResponse response;
   std::vector<Episode> finished;
@@ -119,10 +118,8 @@ absl::Status Trainer::Train(
     p.updates = core_->updates();
     p.q_loss = core_->last_update().q_loss;
     p.elapsed_s = absl::ToDoubleSeconds(absl::Now() - start);
-    p.recent_return = recent_return.empty() ? 0.0
-        : std::accumulate(recent_return.begin(), recent_return.end(), 0.0) / recent_return.size();
-    p.recent_p_goal = recent_goal.empty() ? 0.0
-        : std::accumulate(recent_goal.begin(), recent_goal.end(), 0.0) / recent_goal.size();
+    p.recent_return = recent.mean_return();
+    p.recent_p_goal = recent.p_goal();
     if (on_progress) on_progress(p);
   };
   // The reference's order of events (run_*_pdqn.py with PDQNAgent.step): act; step; choose the
@@ -160,12 +157,7 @@ absl::Status Trainer::Train(
     }
     for (size_t i = 0; i < counted; ++i) {
       const actor::EpisodeSummary& s = summaries[i].second;
-      recent_return.push_back(s.episode_return);
-      recent_goal.push_back(s.goal ? 1.0 : 0.0);
-      if (recent_return.size() > 100) {
-        recent_return.pop_front();
-        recent_goal.pop_front();
-      }
+      recent.Add(s.episode_return, s.goal, s.length);
       if (on_episode) {
         on_episode(EpisodeRecord{before + static_cast<int64_t>(i) + 1, s.episode_return, s.length,
                                  s.goal, played_with});

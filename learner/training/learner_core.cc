@@ -36,9 +36,7 @@ LearnerCore::LearnerCore(const LearnerCoreConfig& config, torch::Device device)
 }
 
 absl::Status LearnerCore::InsertEpisode(const Episode& episode) {
-  RETURN_IF_ERROR(replay_.InsertEpisode(episode));
-  ++episodes_;
-  return absl::OkStatus();
+  return replay_.InsertEpisode(episode);
 }
 
 absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bool ended) {
@@ -47,9 +45,7 @@ absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bo
         "per-step insertion needs one-step targets (beta = 0): the Monte-Carlo return of a "
         "transition is known only when its episode ends");
   }
-  RETURN_IF_ERROR(replay_.InsertTransition(episode, t, ended));
-  if (ended) ++episodes_;
-  return absl::OkStatus();
+  return replay_.InsertTransition(episode, t, ended);
 }
 
 bool LearnerCore::ready() const {

@@ -46,7 +46,6 @@ class LearnerCore {
   Agent& agent() { return *agent_; }
   const ReplayMemory& replay() const { return replay_; }
   const LearnerCoreConfig& config() const { return config_; }
-  int64_t episodes_inserted() const { return episodes_; }
   int64_t transitions_inserted() const { return replay_.inserted_total(); }
   int64_t updates() const { return agent_->updates(); }
   const UpdateStats& last_update() const { return last_; }
@@ -62,7 +61,6 @@ class LearnerCore {
   std::unique_ptr<Agent> agent_;
   std::mt19937_64 rng_;
   Batch batch_;
-  int64_t episodes_ = 0;
   int64_t base_updates_ = 0;
   UpdateStats last_;
 };

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include <torch/autograd.h>
 
@@ -74,7 +75,7 @@ void ExpectClose(const std::string& what, const torch::Tensor& got_in, const tor
     ADD_FAILURE() << what << ": " << got_in.numel() << " values, recorded " << want.numel();
     return;
   }
-  torch::Tensor got = got_in.to(torch::kFloat32).reshape(want.sizes());
+  torch::Tensor got = got_in.to(torch::kCPU, torch::kFloat32).reshape(want.sizes());
   const double scale = want.abs().max().item<double>();
   const double allowed = 1e-4 * scale;
   const double error = (got - want).abs().max().item<double>();
@@ -204,6 +205,16 @@ TEST(AgentGolden, FilesArePresent) {
 
 class AgentParity : public ::testing::TestWithParam<std::string> {};
 
+// MPDQN_TEST_DEVICE=cuda runs the cases on the GPU (tools/gpu_check.sh); default cpu. A device
+// that is asked for but missing fails the test rather than falling back.
+torch::Device TestDevice() {
+  const char* env = std::getenv("MPDQN_TEST_DEVICE");
+  const std::string name = env ? env : "cpu";
+  if (name == "cuda") return torch::Device(torch::kCUDA);
+  if (name != "cpu") ADD_FAILURE() << "MPDQN_TEST_DEVICE must be cpu or cuda, got " << name;
+  return torch::Device(torch::kCPU);
+}
+
 TEST_P(AgentParity, UpdatesMatchTheReference) {
   torch::set_num_threads(1);
   const Struct root = ReadJson(GetParam());
@@ -211,7 +222,8 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
   const AgentConfig config = ConfigFrom(root);
   const bool paddpg = !nets::IsPdqnFamily(config.networks.algorithm);
   const int64_t k = config.networks.num_actions();
-  std::unique_ptr<Agent> agent = learner::MakeAgent(config, torch::kCPU, 1);
+  const torch::Device device = TestDevice();
+  std::unique_ptr<Agent> agent = learner::MakeAgent(config, device, 1);
   const Struct& init = Obj(root, "init");
   if (paddpg) {
     LoadInto(Field(init, "actor").list_value(), *agent->online()->ddpg_actor());
@@ -225,7 +237,7 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
 
   // Probes and Jacobian before any update.
   const Struct& probes = Obj(root, "probes");
-  const torch::Tensor probe_states = ArrayTensor(Field(probes, "states"));
+  const torch::Tensor probe_states = ArrayTensor(Field(probes, "states")).to(device);
   auto check_probes = [&](const Struct& rec, const std::string& when) {
     const nets::GreedyActions g = agent->online()->Act(probe_states);
     const std::vector<int64_t> want = Ints(Field(rec, "action"));
@@ -236,7 +248,9 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
     ExpectClose(when + ".values", g.values, want_values, &tol);
     const double q_tol = 1e-4 * want_values.abs().max().item<double>();
     for (size_t i = 0; i < want.size(); ++i) {
-      if (margin[i] > q_tol) EXPECT_EQ(g.actions[i].item<int64_t>(), want[i]) << when << " probe " << i;
+      if (margin[i] > q_tol) {
+        EXPECT_EQ(g.actions[i].item<int64_t>(), want[i]) << when << " probe " << i;
+      }
     }
   };
   check_probes(Obj(probes, "before"), "probes.before");
@@ -245,11 +259,10 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
     if (!has_jacobian) return;
     const Struct& jac = Obj(root, "jacobian");
     const Struct& rec = Obj(jac, key);
-    const torch::Tensor j = Jacobian(agent->online()->q(), ArrayTensor(Field(jac, "states")),
-                                     ArrayTensor(Field(jac, "x")));
-    ExpectClose("jacobian." + key + ".q",
-                agent->online()->q().forward(ArrayTensor(Field(jac, "states")),
-                                             ArrayTensor(Field(jac, "x"))),
+    const torch::Tensor states = ArrayTensor(Field(jac, "states")).to(device);
+    const torch::Tensor x = ArrayTensor(Field(jac, "x")).to(device);
+    const torch::Tensor j = Jacobian(agent->online()->q(), states, x);
+    ExpectClose("jacobian." + key + ".q", agent->online()->q().forward(states, x),
                 ArrayTensor(Field(rec, "q")), &tol);
     ExpectClose("jacobian." + key + ".dq_dx", j, ArrayTensor(Field(rec, "dq_dx")), &tol);
   };
@@ -271,8 +284,16 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
     for (const char* step : {q_step, "actor_step"}) {
       const Struct& rec = Obj(u, step);
       for (const auto& [key, value] : rec.fields()) {
-        if (key == "clipped" || key == "random_weights_raw_float64") continue;
+        if (key == "random_weights_raw_float64") continue;
         const std::string name = absl::StrCat(step, ".", key);
+        if (key == "clipped") {
+          // The reference clips when clip / (norm + 1e-6) < 1 (torch's clip_grad_norm_).
+          const std::string norm = absl::StrCat(step, ".grad_norm");
+          ASSERT_TRUE(trace.values.count(norm)) << where << " " << norm;
+          const double n = trace.values[norm].item<double>();
+          EXPECT_EQ(config.clip_grad / (n + 1e-6) < 1.0, value.bool_value()) << where << " " << name;
+          continue;
+        }
         if (key == "grads") {
           const auto& list = value.list_value();
           for (int i = 0; i < list.values_size(); ++i) {
@@ -283,10 +304,26 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
               ExpectClose(where + " " + gname, trace.values[gname], ArrayTensor(list.values(i)), &tol);
             } else {
               const Struct& summary = Obj(g, "summary");
-              const double sum_sq =
-                  trace.values[gname].to(torch::kFloat64).pow(2).sum().item<double>();
+              const torch::Tensor got = trace.values[gname].to(torch::kCPU).flatten();
+              const double sum_sq = got.to(torch::kFloat64).pow(2).sum().item<double>();
               EXPECT_NEAR(sum_sq, Num(summary, "sum_sq"), 2e-4 * Num(summary, "sum_sq") + 1e-12)
                   << where << " " << gname;
+              // The recorded samples: flat element floor(i·numel/n), "other tensor" rule.
+              const int64_t numel = static_cast<int64_t>(Num(summary, "numel"));
+              ASSERT_EQ(got.numel(), numel) << where << " " << gname;
+              const std::vector<double> sample = Nums(summary, "sample");
+              std::vector<int64_t> idx;
+              std::vector<float> want;
+              for (size_t q = 0; q < sample.size(); ++q) {
+                idx.push_back(static_cast<int64_t>(q) * numel / static_cast<int64_t>(sample.size()));
+                want.push_back(static_cast<float>(sample[q]));
+              }
+              // Allowed: 1e-4 of the whole tensor's recorded largest magnitude.
+              const double allowed = 1e-4 * Num(summary, "abs_max");
+              const double error =
+                  (got.index_select(0, torch::tensor(idx)) - torch::tensor(want)).abs().max().item<double>();
+              tol.Note(error, allowed);
+              EXPECT_LE(error, allowed) << where << " " << gname << ".sample";
             }
           }
           continue;

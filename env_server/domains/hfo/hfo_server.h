@@ -82,10 +82,6 @@ class Server {
   void set_state(const ServerState& state) { s_ = state; }  // tests
   // Tests: the next resets use these placements instead of drawing (body angle still carried).
   void QueuePlacement(const Placement& p) { queued_.push_back(p); }
-  void set_random_sources(RandomSource* physics, RandomSource* placement) {
-    physics_ = physics;
-    placement_ = placement;
-  }
 
   // Server constants used by the client side too (spec §2.1).
   static constexpr double kBallSize = 0.085, kPlayerSize = 0.3, kKickableMargin = 0.7;
