@@ -101,7 +101,8 @@ absl::StatusOr<actor::EvaluationResult> Trainer::Evaluate(int episodes) {
 absl::Status Trainer::Train(
     double progress_every_s, const std::function<void(const TrainProgress&)>& on_progress,
     const std::function<void(const TrainProgress&, const actor::EvaluationResult&)>& on_eval,
-    const std::function<void(const EpisodeRecord&)>& on_episode) {
+    const std::function<void(const EpisodeRecord&)>& on_episode,
+    const std::function<void(const Episode&, int64_t, bool)>& on_transition) {
   // In one process the actor acts with the learner's online networks themselves.
   actor::PolicyActor acting(core_->agent().online(), env_->opened(), config_.exploration,
                             config_.seed + 17);
@@ -147,6 +148,7 @@ absl::Status Trainer::Train(
         const int f = finished_of_env[env];
         const Episode& e = f >= 0 ? finished[f] : acting.episode_in_progress(env);
         RETURN_IF_ERROR(core_->InsertTransition(e, e.length() - 1, /*ended=*/f >= 0));
+        if (on_transition) on_transition(e, e.length() - 1, f >= 0);
         core_->RunOwedUpdates();
       }
     } else {

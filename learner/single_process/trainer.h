@@ -65,7 +65,9 @@ class Trainer {
                      const std::function<void(const TrainProgress&)>& on_progress,
                      const std::function<void(const TrainProgress&,
                                               const actor::EvaluationResult&)>& on_eval = {},
-                     const std::function<void(const EpisodeRecord&)>& on_episode = {});
+                     const std::function<void(const EpisodeRecord&)>& on_episode = {},
+                     const std::function<void(const Episode&, int64_t t, bool ended)>&
+                         on_transition = {});
   // Greedy evaluation on environments seeded apart from the training ones.
   absl::StatusOr<actor::EvaluationResult> Evaluate(int episodes);
 

@@ -6,11 +6,11 @@
 # 1500 and N, mean training episode length, wall time; then the mean over seeds, beside the
 # reference's figures from ../shared/golden/curves when that folder is there.
 #   tools/experiments/loop_check.sh [--seeds "1 2 ... 10"] [--episodes 3000] [--eval-episodes 1000]
-#        [--set key=value,...] [--jobs 2] [--out DIR] [--config FILE]
+#        [--set key=value,...] [--jobs 2] [--out DIR] [--config FILE] [--train-args "..."]
 # Raw output: DIR/<seed>.jsonl (mpdqn-train --metrics with one record per episode), DIR/summary.json.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-seeds="1 2 3 4 5 6 7 8 9 10" episodes=3000 eval_episodes=1000 set="" jobs=2
+seeds="1 2 3 4 5 6 7 8 9 10" episodes=3000 eval_episodes=1000 set="" jobs=2 train_args=""
 config=deploy/configs/platform_mpdqn.conf
 out=runs/loop-check-$(date +%Y%m%d-%H%M%S)
 while (($#)); do
@@ -22,6 +22,7 @@ while (($#)); do
     --jobs) jobs=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --config) config=$2; shift 2 ;;
+    --train-args) train_args=$2; shift 2 ;;
     *) echo "loop_check: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -33,7 +34,7 @@ run_one() {
   local seed=$1 start=$SECONDS
   "$train" --config "$config" --seed "$seed" --episodes "$episodes" --episode_metrics \
     --set "eval_episodes=$eval_episodes${set:+,$set}" --metrics "$out/$seed.jsonl" \
-    --progress_every_s 600 >"$out/$seed.out" 2>"$out/$seed.log"
+    --progress_every_s 600 $train_args >"$out/$seed.out" 2>"$out/$seed.log"
   echo "{\"seed\":$seed,\"wall_s\":$((SECONDS - start))}" >"$out/$seed.wall.json"
   echo "[loop_check] seed $seed done in $((SECONDS - start)) s: $(grep -o 'mean return [0-9.]*' "$out/$seed.out")"
 }

@@ -26,6 +26,7 @@
 #include "common/status.h"
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
+#include "actor/environment.h"
 #include "learner/agents/agent.h"
 #include "learner/single_process/trainer.h"
 
@@ -33,6 +34,12 @@ ABSL_FLAG(std::string, trace, "", "Reference trace (JSON lines).");
 ABSL_FLAG(std::string, config, "deploy/configs/platform_mpdqn.conf", "Preset of the traced run.");
 ABSL_FLAG(std::string, set, "", "Overrides, 'key=value,...'.");
 ABSL_FLAG(int64_t, report_every, 1000, "Updates between report lines.");
+ABSL_FLAG(bool, init_stats, false, "Print our initial weights' statistics beside the trace's and stop.");
+ABSL_FLAG(std::string, probe_checkpoint, "", "Print a saved agent's greedy output at Platform's first state and stop.");
+ABSL_FLAG(bool, env_check, false, "Step our domain with the trace's actions and compare rewards and observations.");
+ABSL_FLAG(std::string, save_init, "", "Save the trace's initial weights as an agent checkpoint and stop.");
+ABSL_FLAG(std::string, save_own_init, "", "Save our own initial agent (the preset's seed) and stop.");
+ABSL_FLAG(bool, verbose, false, "Per-tensor differences at every full snapshot.");
 ABSL_FLAG(int64_t, max_updates, -1, "Stop after this many updates (-1: all).");
 
 namespace mpdqn {
@@ -90,7 +97,21 @@ double MaxAbsDiff(const ListValue& list, torch::nn::Module& module) {
     std::vector<float> want = Floats(F(list.values(i).struct_value(), "data"));
     torch::Tensor got = params[i].detach().flatten().contiguous();
     const float* g = got.data_ptr<float>();
-    for (size_t j = 0; j < want.size(); ++j) worst = std::max(worst, std::fabs(double(g[j]) - want[j]));
+    double tensor_worst = 0;
+    int64_t at = -1;
+    for (size_t j = 0; j < want.size(); ++j) {
+      const double d = std::fabs(double(g[j]) - want[j]);
+      if (d > tensor_worst) {
+        tensor_worst = d;
+        at = static_cast<int64_t>(j);
+      }
+    }
+    if (absl::GetFlag(FLAGS_verbose)) {
+      std::printf("  %-28s max |Δ| %.3g at %lld (ours %.9g, reference %.9g)\n",
+                  F(list.values(i).struct_value(), "name").string_value().c_str(), tensor_worst,
+                  static_cast<long long>(at), at >= 0 ? g[at] : 0.0, at >= 0 ? want[at] : 0.0);
+    }
+    worst = std::max(worst, tensor_worst);
   }
   return worst;
 }
@@ -107,6 +128,70 @@ absl::Status Run() {
   learner::ReplayMemory replay(rc);
   const int s = rc.observation_size, p = rc.parameter_size;
 
+  if (!absl::GetFlag(FLAGS_save_own_init).empty()) {
+    auto own = learner::MakeAgent(config.core.agent, torch::kCPU, config.seed);
+    RETURN_IF_ERROR(own->Save(absl::GetFlag(FLAGS_save_own_init)));
+    std::printf("saved our initial agent (seed %llu) to %s\n",
+                static_cast<unsigned long long>(config.seed), absl::GetFlag(FLAGS_save_own_init).c_str());
+    return absl::OkStatus();
+  }
+  if (!absl::GetFlag(FLAGS_probe_checkpoint).empty()) {
+    // Greedy output of a saved agent at Platform's (deterministic) first state.
+    RETURN_IF_ERROR(agent->Load(absl::GetFlag(FLAGS_probe_checkpoint)));
+    const std::vector<float> s0 = {-0.9620853066444397f, -1.0f, -0.5555555820465088f, -1.0f,
+                                   0.8181818127632141f, 1.0f, 0.914893627166748f, -1.0f, -1.0f};
+    torch::NoGradGuard no_grad;
+    nets::GreedyActions g = agent->online()->Act(torch::tensor(s0).view({1, s}));
+    std::printf("updates %lld x %s q %s\n", static_cast<long long>(agent->updates()),
+                torch::str(g.params.flatten()).c_str(), torch::str(g.values.flatten()).c_str());
+    return absl::OkStatus();
+  }
+  if (absl::GetFlag(FLAGS_env_check)) {
+    // The trace's actions, in order, through our domain seeded as the reference's env: every
+    // reward and next observation must come back the same.
+    v1::OpenSessionRequest open;
+    open.set_domain(config.domain);
+    open.set_num_envs(1);
+    open.set_seed(config.seed);
+    ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(open));
+    std::ifstream trace(absl::GetFlag(FLAGS_trace));
+    std::string text;
+    v1::StepRequest request;
+    v1::StepResponse response;
+    std::vector<float> obs(env->opened().observations().begin(), env->opened().observations().end());
+    int64_t k = 0, bad = 0;
+    double worst_obs = 0, worst_reward = 0;
+    while (std::getline(trace, text)) {
+      if (text.find("\"kind\":\"step\"") == std::string::npos) continue;
+      Struct r;
+      if (!google::protobuf::util::JsonStringToMessage(text, &r).ok()) continue;
+      const std::vector<float> state = Floats(F(r, "state"));
+      double d_state = 0;
+      for (int j = 0; j < s; ++j) d_state = std::max(d_state, std::fabs(double(state[j]) - obs[j]));
+      request.Clear();
+      request.add_actions(static_cast<int>(F(r, "action").number_value()));
+      for (float x : Floats(F(r, "params"))) request.add_params(x);
+      RETURN_IF_ERROR(env->Step(request, &response));
+      const std::vector<float> next = Floats(F(r, "next_state"));
+      const bool done = response.terminals(0) || response.truncations(0);
+      const float* got_next = done ? response.final_observations().data() : response.observations().data();
+      double d = d_state;
+      for (int j = 0; j < s; ++j) d = std::max(d, std::fabs(double(next[j]) - got_next[j]));
+      const double dr = std::fabs(response.rewards(0) - F(r, "reward").number_value());
+      worst_obs = std::max(worst_obs, d);
+      worst_reward = std::max(worst_reward, dr);
+      if ((d > 1e-6 || dr > 1e-6 || done != F(r, "terminal").bool_value()) && bad++ < 10) {
+        std::printf("step %lld: |Δobs| %.3g |Δreward| %.3g (ours %.6f, reference %.6f) terminal ours %d "
+                    "reference %d\n", static_cast<long long>(k), d, dr, response.rewards(0),
+                    F(r, "reward").number_value(), done, F(r, "terminal").bool_value());
+      }
+      obs.assign(response.observations().begin(), response.observations().end());
+      ++k;
+    }
+    std::printf("env check: %lld steps, %lld differ; worst |Δobs| %.3g, |Δreward| %.3g\n",
+                static_cast<long long>(k), static_cast<long long>(bad), worst_obs, worst_reward);
+    return absl::OkStatus();
+  }
   std::ifstream in(absl::GetFlag(FLAGS_trace));
   if (!in) return absl::NotFoundError("cannot open --trace");
   std::string line;
@@ -133,10 +218,41 @@ absl::Status Run() {
       return absl::InvalidArgumentError(absl::StrCat("bad JSON line: ", line.substr(0, 80)));
     }
     const std::string kind = F(r, "kind").string_value();
+    if (kind == "init" && absl::GetFlag(FLAGS_init_stats)) {
+      // Our own initialisation (seeds 1..5) beside the reference's, tensor by tensor.
+      auto stats = [](const std::string& who, const std::string& name, const torch::Tensor& t) {
+        std::printf("  %-10s %-44s mean %+.4f std %.4f min %+.4f max %+.4f\n", who.c_str(),
+                    name.c_str(), t.mean().item<double>(), t.std().item<double>(),
+                    t.min().item<double>(), t.max().item<double>());
+      };
+      for (const char* net : {"actor", "actor_param"}) {
+        for (const Value& v : F(r, net).list_value().values()) {
+          const Struct& t = v.struct_value();
+          stats("reference", absl::StrCat(net, ".", F(t, "name").string_value()),
+                torch::tensor(Floats(F(t, "data"))));
+        }
+      }
+      for (uint64_t seed = 1; seed <= 3; ++seed) {
+        auto ours = learner::MakeAgent(config.core.agent, torch::kCPU, seed);
+        for (const auto& item : ours->online()->q().named_parameters()) {
+          stats(absl::StrCat("ours s", seed), "actor." + item.key(), item.value().detach());
+        }
+        for (const auto& item : ours->online()->param_actor()->named_parameters()) {
+          stats(absl::StrCat("ours s", seed), "actor_param." + item.key(), item.value().detach());
+        }
+      }
+      return absl::OkStatus();
+    }
     if (kind == "init") {
       RETURN_IF_ERROR(LoadInto(F(r, "actor").list_value(), agent->online()->q()));
       RETURN_IF_ERROR(LoadInto(F(r, "actor_param").list_value(), *agent->online()->param_actor()));
       agent->SyncTargets();
+      if (!absl::GetFlag(FLAGS_save_init).empty()) {
+        RETURN_IF_ERROR(agent->Save(absl::GetFlag(FLAGS_save_init)));
+        std::printf("saved the reference's initial agent to %s (mpdqn-train --load)\n",
+                    absl::GetFlag(FLAGS_save_init).c_str());
+        return absl::OkStatus();
+      }
     } else if (kind == "step") {
       const std::vector<float> state = Floats(F(r, "state"));
       if (!have_pending) predict(state);  // first step of an episode: acted after the last update

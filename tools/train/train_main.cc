@@ -8,6 +8,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/config_file.h"
 #include "common/logging.h"
@@ -23,6 +24,9 @@ ABSL_FLAG(int64_t, episodes, -1, "Training episodes (overrides the preset's `epi
 ABSL_FLAG(std::string, metrics, "", "Append JSON-lines metrics (progress, evaluations) here.");
 ABSL_FLAG(bool, episode_metrics, false,
           "Also write one 'episode' record per training episode (return, length, goal, ε) to --metrics.");
+ABSL_FLAG(std::string, transitions_file, "",
+          "Write every stored transition (per-step insertion) as a JSON line, in the format "
+          "mpdqn-trace-replay reads.");
 ABSL_FLAG(std::string, save, "", "Write the final agent checkpoint here.");
 ABSL_FLAG(std::string, load, "", "Start from this agent checkpoint.");
 ABSL_FLAG(std::string, device, "auto", "auto, cpu or cuda.");
@@ -110,13 +114,33 @@ absl::Status Run() {
           r.index, r.episode_return, r.length, r.goal ? 1 : 0, r.epsilon));
     };
   }
+  std::ofstream transitions;
+  std::function<void(const Episode&, int64_t, bool)> on_transition;
+  if (!absl::GetFlag(FLAGS_transitions_file).empty()) {
+    transitions.open(absl::GetFlag(FLAGS_transitions_file));
+    if (!transitions) return absl::NotFoundError("cannot open --transitions_file");
+    on_transition = [&](const Episode& e, int64_t t, bool ended) {
+      auto floats = [](const float* v, int n) {
+        std::string out = "[";
+        for (int i = 0; i < n; ++i) absl::StrAppend(&out, i ? "," : "", absl::StrFormat("%.9g", v[i]));
+        return out + "]";
+      };
+      const int s = e.observation_size, p = e.parameter_size;
+      transitions << "{\"kind\":\"step\",\"state\":" << floats(&e.observations[t * s], s)
+                  << ",\"action\":" << e.actions[t]
+                  << ",\"params\":" << floats(&e.params[t * p], p)
+                  << ",\"reward\":" << absl::StrFormat("%.17g", e.rewards[t])
+                  << ",\"next_state\":" << floats(&e.observations[(t + 1) * s], s)
+                  << ",\"terminal\":" << (ended && e.terminal ? "true" : "false") << "}\n";
+    };
+  }
   learner::TrainProgress last;
   RETURN_IF_ERROR(trainer->Train(absl::GetFlag(FLAGS_progress_every_s),
                                  [&](const learner::TrainProgress& p) {
                                    last = p;
                                    on_progress(p);
                                  },
-                                 on_eval, on_episode));
+                                 on_eval, on_episode, on_transition));
   spdlog::info("training done: {} episodes, {} steps, {} updates in {:.1f} s", last.episodes,
                last.steps, last.updates, last.elapsed_s);
   if (!absl::GetFlag(FLAGS_save).empty()) {
