@@ -9,3 +9,17 @@ target_compile_definitions(cluster_test PRIVATE
   MPDQN_ACTOR_BIN="$<TARGET_FILE:mpdqn-actor>")
 add_dependencies(cluster_test mpdqn-env-server mpdqn-learner mpdqn-actor)
 gtest_discover_tests(cluster_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# Command-line errors of every binary (real processes, no servers started).
+add_executable(cli_test cli_test.cc)
+target_link_libraries(cli_test PRIVATE mpdqn_process_testing absl::strings GTest::gtest_main)
+target_compile_definitions(cli_test PRIVATE
+  MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MPDQN_ENV_SERVER_BIN="$<TARGET_FILE:mpdqn-env-server>"
+  MPDQN_LEARNER_BIN="$<TARGET_FILE:mpdqn-learner>"
+  MPDQN_ACTOR_BIN="$<TARGET_FILE:mpdqn-actor>"
+  MPDQN_TRAIN_BIN="$<TARGET_FILE:mpdqn-train>"
+  MPDQN_CTL_BIN="$<TARGET_FILE:mpdqnctl>"
+  MPDQN_ROLLOUT_BIN="$<TARGET_FILE:mpdqn-rollout>")
+add_dependencies(cli_test mpdqn-env-server mpdqn-learner mpdqn-actor mpdqn-train mpdqnctl mpdqn-rollout)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
