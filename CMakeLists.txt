@@ -13,6 +13,9 @@ endif()
 
 option(MPDQN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MPDQN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# A clang build of the torch-free code with libFuzzer, ASan and UBSan, and only the fuzz
+# targets of tests/fuzz (tools/fuzz.sh configures and runs it).
+option(MPDQN_FUZZ "Build the libFuzzer targets only (clang, ASan + UBSan)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -21,6 +24,14 @@ endif()
 
 # The domains must reproduce the reference bit for bit: no FMA contraction, no fast-math.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers -ffp-contract=off -fno-fast-math)
+if(MPDQN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MPDQN_FUZZ needs clang (CXX=clang++; Debian's clang and libfuzzer-14-dev)")
+  endif()
+  set(MPDQN_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link ${MPDQN_SANITIZE} -g)
+  add_link_options(${MPDQN_SANITIZE})
+endif()
 
 find_package(Threads REQUIRED)
 find_package(absl REQUIRED)
@@ -29,6 +40,7 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 # LibTorch: Debian's libtorch-dev (CPU) unless MPDQN_TORCH_PREFIX (CMake or environment) names
 # another, e.g. a CUDA build inside a pip torch: python3 -c 'import torch; print(torch.utils.cmake_prefix_path)'
+if(NOT MPDQN_FUZZ)
 set(MPDQN_TORCH_PREFIX "$ENV{MPDQN_TORCH_PREFIX}" CACHE PATH "LibTorch prefix (empty: the system's)")
 if(MPDQN_TORCH_PREFIX)
   list(PREPEND CMAKE_PREFIX_PATH "${MPDQN_TORCH_PREFIX}")
@@ -43,12 +55,17 @@ if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
     "protobuf and abseil use the C++11 ABI. Use a cxx11-ABI LibTorch (the 'cxx11 ABI' LibTorch "
     "archive, or a pip torch for which torch.compiled_with_cxx11_abi() is True).")
 endif()
+endif()  # NOT MPDQN_FUZZ
 
 include(cmake/mpdqn_proto.cmake)
 
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(env_server)
+if(MPDQN_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(tools)

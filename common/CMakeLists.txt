@@ -7,5 +7,7 @@ target_link_libraries(mpdqn_common PUBLIC absl::status absl::statusor absl::stri
                       spdlog::spdlog Threads::Threads)
 
 add_subdirectory(grpc)
-add_subdirectory(nets)
+if(NOT MPDQN_FUZZ)
+  add_subdirectory(nets)  # LibTorch
+endif()
 add_subdirectory(wire)

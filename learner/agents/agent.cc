@@ -1,5 +1,7 @@
 #include "learner/agents/agent.h"
 
+#include <torch/nn/init.h>
+#include <torch/nn/modules/linear.h>
 #include <torch/serialize.h>
 #include <torch/utils.h>
 
@@ -42,6 +44,93 @@ absl::Status AgentConfig::Validate() const {
   return absl::OkStatus();
 }
 
+namespace {
+
+torch::nn::init::NonlinearityType Gain(nets::Activation a) {
+  return a == nets::Activation::kReLU ? torch::nn::init::NonlinearityType(torch::kReLU)
+                                      : torch::nn::init::NonlinearityType(torch::kLeakyReLU);
+}
+
+// Our output-layer convention (MlpConfig::output_init_std): > 0 normal, 0 zeros, < 0 keep
+// PyTorch's default Linear init. Only normal_ draws from the generator.
+void InitOutput(torch::nn::Linear& layer, double std) {
+  if (std > 0.0) {
+    torch::nn::init::normal_(layer->weight, 0.0, std);
+  } else if (std == 0.0) {
+    torch::nn::init::zeros_(layer->weight);
+  }
+  torch::nn::init::zeros_(layer->bias);
+}
+
+// The reference's QActor / MultiPassQActor: every Linear constructed (default init), then
+// kaiming-normal hidden weights, zero hidden biases, the output layer, in that order.
+std::vector<torch::nn::Linear> ReferenceQActor(const nets::NetworkConfig& c) {
+  std::vector<torch::nn::Linear> layers;
+  int64_t in = c.state_size + c.param_size();
+  for (int64_t h : c.q_hidden) {
+    layers.emplace_back(in, h);
+    in = h;
+  }
+  layers.emplace_back(in, c.num_actions());
+  for (size_t i = 0; i + 1 < layers.size(); ++i) {
+    torch::nn::init::kaiming_normal_(layers[i]->weight, 0.0, torch::kFanIn, Gain(c.q_activation));
+    torch::nn::init::zeros_(layers[i]->bias);
+  }
+  InitOutput(layers.back(), c.q_output_std);
+  return layers;
+}
+
+// The reference's ParamActor: hidden layers, output layer, passthrough layer constructed, then
+// kaiming-normal hidden weights, the output layer; the passthrough is set by the script later.
+std::vector<torch::nn::Linear> ReferenceParamActor(const nets::NetworkConfig& c) {
+  std::vector<torch::nn::Linear> layers;
+  int64_t in = c.state_size;
+  for (int64_t h : c.actor_hidden) {
+    layers.emplace_back(in, h);
+    in = h;
+  }
+  layers.emplace_back(in, c.param_size());
+  torch::nn::Linear passthrough(c.state_size, c.param_size());
+  for (size_t i = 0; i + 1 < layers.size(); ++i) {
+    torch::nn::init::kaiming_normal_(layers[i]->weight, 0.0, torch::kFanIn, Gain(c.actor_activation));
+    torch::nn::init::zeros_(layers[i]->bias);
+  }
+  InitOutput(layers.back(), c.actor_output_std);
+  return layers;
+}
+
+// Copies the layers' weights and biases into the first parameters of `module` (its own
+// named_parameters() order: weight, bias per layer).
+void CopyInto(const std::vector<torch::nn::Linear>& layers, torch::nn::Module& module) {
+  std::vector<torch::Tensor> params = module.parameters();
+  MPDQN_CHECK(params.size() >= 2 * layers.size());
+  for (size_t i = 0; i < layers.size(); ++i) {
+    MPDQN_CHECK(params[2 * i].sizes() == layers[i]->weight.sizes());
+    params[2 * i].copy_(layers[i]->weight);
+    params[2 * i + 1].copy_(layers[i]->bias);
+  }
+}
+
+// PDQNAgent.__init__ after _seed(seed) (agents/pdqn.py) and, for MP-DQN, MultiPassPDQNAgent's
+// replacement of the Q networks (agents/pdqn_multipass.py). Targets are copies (hard update).
+void InitialiseAsReference(const nets::NetworkConfig& c, uint64_t seed,
+                           nets::PolicyNetworksImpl& online) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(seed);
+  std::vector<torch::nn::Linear> q = ReferenceQActor(c);
+  ReferenceQActor(c);  // actor_target
+  const std::vector<torch::nn::Linear> x = ReferenceParamActor(c);
+  ReferenceParamActor(c);  // actor_param_target
+  if (c.algorithm == nets::Algorithm::kMpdqn) {
+    q = ReferenceQActor(c);  // MultiPassQActor: the same layers as QActor
+    ReferenceQActor(c);      // its target
+  }
+  CopyInto(q, online.q());
+  CopyInto(x, *online.param_actor());
+}
+
+}  // namespace
+
 Agent::Agent(const AgentConfig& config, torch::Device device, uint64_t seed)
     : config_(config), device_(device), rng_(seed) {
   MPDQN_CHECK_OK(config.Validate());
@@ -50,6 +139,10 @@ Agent::Agent(const AgentConfig& config, torch::Device device, uint64_t seed)
   torch::manual_seed(seed);
   online_ = nets::PolicyNetworks(config.networks);
   target_ = nets::PolicyNetworks(config.networks);
+  if (config.reference_init && (config.networks.algorithm == nets::Algorithm::kPdqn ||
+                                config.networks.algorithm == nets::Algorithm::kMpdqn)) {
+    InitialiseAsReference(config.networks, seed, *online_);
+  }
   online_->to(device_);
   target_->to(device_);
   SyncTargets();

@@ -41,6 +41,12 @@ struct AgentConfig {
   // P-DQN family on the CPU: run the update with the dense kernels (common/nets/dense.h)
   // instead of LibTorch autograd. Same maths; the autograd path serves CUDA and tests.
   bool dense_kernels = true;
+  // P-DQN and MP-DQN: draw the initial weights in the reference's construction order after
+  // torch.manual_seed(seed) — PDQNAgent's two QActors, its two ParamActors, then (MP-DQN)
+  // MultiPassPDQNAgent's two MultiPassQActors — so that the networks start exactly where the
+  // reference's start for the same seed (agent_parity_test checks against the golden inits).
+  // false: each module initialises itself in our own order (same distributions).
+  bool reference_init = true;
   absl::Status Validate() const;
 };
 

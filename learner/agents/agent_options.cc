@@ -25,6 +25,7 @@ absl::StatusOr<AgentConfig> AgentConfigFrom(OptionReader& r, nets::NetworkConfig
   ASSIGN_OR_RETURN(c.zero_index_gradients, r.Bool("zero_index_gradients", false));
   ASSIGN_OR_RETURN(c.inverting_gradients, r.Bool("inverting_gradients", true));
   ASSIGN_OR_RETURN(c.dense_kernels, r.Bool("dense_kernels", true));
+  ASSIGN_OR_RETURN(c.reference_init, r.Bool("reference_init", true));
   RETURN_IF_ERROR(c.Validate());
   return c;
 }

@@ -481,3 +481,35 @@ TEST(HfoDomainProtocol, RejectsUnknownFeatureVariants) {
 
 }  // namespace
 }  // namespace mpdqn::domains::hfo
+
+namespace mpdqn::domains::hfo {
+namespace {
+
+// Found by fuzz_domain_steps: a finite scaled dash direction so large that MP-DQN's float32
+// unscaling overflows used to turn into ±inf degrees and then a NaN observation. It now
+// saturates at ±FLT_MAX (normalised like any other angle): every feature stays finite and
+// in [−1, 1].
+TEST(HfoDomainProtocol, OverflowingScaledParametersKeepObservationsFinite) {
+  auto made = DomainRegistry::Global().Create("hfo", {{"noise", "false"}});
+  ASSERT_TRUE(made.ok()) << made.status();
+  Domain& domain = **made;
+  std::vector<double> obs(domain.spec().observation_size());
+  domain.Seed(1);
+  domain.Reset(obs.data());
+  for (float direction : {-2.53e38f, 3.4e38f, 1e30f}) {
+    const float params[5] = {0.5f, direction, direction, 1.0f, direction};
+    for (int action = 0; action < 3; ++action) {
+      ASSERT_TRUE(ValidateAction(domain.spec(), action, params, 5).ok());
+      const StepOutcome o = domain.Step(action, params, obs.data());
+      EXPECT_TRUE(std::isfinite(o.reward));
+      for (size_t j = 0; j < obs.size(); ++j) {
+        ASSERT_TRUE(std::isfinite(obs[j]) && obs[j] >= -1.0 && obs[j] <= 1.0)
+            << "action " << action << " direction " << direction << ": feature " << j << " = " << obs[j];
+      }
+      if (o.done()) domain.Reset(obs.data());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mpdqn::domains::hfo

@@ -18,6 +18,8 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "common/config_file.h"
+#include "common/nets/network_options.h"
 #include "learner/agents/agent.h"
 #include "tests/testing/golden.h"
 #include "tests/learner/jacobian.h"
@@ -350,6 +352,58 @@ TEST_P(AgentParity, UpdatesMatchTheReference) {
   check_probes(Obj(probes, "after"), "probes.after");
   check_jacobian("after_updates");
   std::printf("[parity] %s: worst error / tolerance = %.3g\n", GetParam().c_str(), tol.worst);
+}
+
+// The initial weights: our agent built with reference_init for the case's --seed (and the
+// shipped preset's layer sizes and output-layer inits) must start exactly where the reference
+// run script's agent started — the recorded `init` tensors, compared with ==. Applies to the
+// script-built P-DQN and MP-DQN cases (not the n-step agent classes, SP-DQN, PA-DDPG, or the
+// wide-actor cases whose recorded output layer was scaled after construction).
+TEST_P(AgentParity, InitialWeightsAreTheReferences) {
+  const Struct root = ReadJson(GetParam());
+  const Struct& ref = Obj(root, "reference");
+  const std::string agent_class = Str(ref, "agent_class");
+  if ((agent_class != "agents.pdqn.PDQNAgent" &&
+       agent_class != "agents.pdqn_multipass.MultiPassPDQNAgent") ||
+      absl::StrContains(GetParam(), "wide_actor")) {
+    GTEST_SKIP() << agent_class << ": not a script-built P-DQN / MP-DQN case";
+  }
+  uint64_t seed = 0;
+  const ListValue& cli = Field(ref, "cli").list_value();
+  for (int i = 0; i + 1 < cli.values_size(); ++i) {
+    if (cli.values(i).string_value() == "--seed") seed = std::stoull(cli.values(i + 1).string_value());
+  }
+  AgentConfig config = ConfigFrom(root);
+  const std::string base = GoldenTestName(GetParam());
+  const std::string domain = base.substr(0, base.find('_'));
+  const std::string preset = std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/" + domain + "_" +
+                             nets::AlgorithmName(config.networks.algorithm) + ".conf";
+  auto options = LoadConfigFile(preset);
+  ASSERT_TRUE(options.ok()) << options.status();
+  OptionReader reader(*options);
+  auto networks = nets::NetworkConfigFrom(reader, config.networks.state_size, config.networks.param_sizes);
+  ASSERT_TRUE(networks.ok()) << networks.status();
+  ASSERT_EQ(networks->q_hidden, config.networks.q_hidden) << preset;
+  ASSERT_EQ(networks->actor_hidden, config.networks.actor_hidden) << preset;
+  config.networks = *networks;
+  config.reference_init = true;
+  std::unique_ptr<Agent> agent = learner::MakeAgent(config, torch::kCPU, seed);
+  const Struct& init = Obj(root, "init");
+  auto expect_equal = [&](const char* net, torch::nn::Module& module, size_t count) {
+    const ListValue& list = Field(init, net).list_value();
+    auto params = module.parameters();
+    ASSERT_GE(params.size(), count);
+    for (size_t i = 0; i < count; ++i) {
+      const torch::Tensor want = ArrayTensor(list.values(i));
+      const torch::Tensor got = params[i].detach().reshape(want.sizes());
+      EXPECT_TRUE(torch::equal(got, want))
+          << net << "." << Str(list.values(i).struct_value(), "name") << ": max |diff| "
+          << (got - want).abs().max().item<double>();
+    }
+  };
+  expect_equal("actor", agent->online()->q(), 2 * (config.networks.q_hidden.size() + 1));
+  // Hidden and output layers; the passthrough is the script's (preset's) own setting.
+  expect_equal("actor_param", *agent->online()->param_actor(), 2 * (config.networks.actor_hidden.size() + 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCases, AgentParity, ::testing::ValuesIn(CaseFiles()),

@@ -50,8 +50,8 @@ TEST(Trainer, ShortMpdqnRunOnPlatformBeatsARandomPolicy) {
   // Greedy, no exploration, 200 episodes on evaluation seeds. A uniformly random policy
   // scores 0.156 on Platform (mpdqn-rollout, 3000 episodes; standard error of a 200-episode
   // mean ≈ 0.01); after these few seconds of training the agent must score at least 0.3. The
-  // run is deterministic from its seed: seed 3 scores 0.803 with the per-step loop (0.525 with
-  // the former whole-episode loop, whose seeds 1–5 scored 0.774, 0.211, 0.525, 0.838, 1.000).
+  // run is deterministic from its seed: seed 3 scores 0.974 with the reference's initial
+  // weights and per-step loop (0.803 with our former init, 0.525 with the former loop too).
   auto eval = trainer->Evaluate(200);
   ASSERT_TRUE(eval.ok()) << eval.status();
   std::cout << "greedy return after 3000 episodes: " << eval->mean_return << "\n";

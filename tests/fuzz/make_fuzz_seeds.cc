@@ -1,0 +1,144 @@
+// Writes the fuzzers' seed corpora: valid session scripts and submissions, the shipped
+// presets with overrides, valid action streams for every domain, typical HFO values.
+//   make_fuzz_seeds <repo>/tests/fuzz/corpus <repo>/deploy/configs
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "common/episode.h"
+#include "common/wire/episode_wire.h"
+#include "mpdqn/v1/env_service.pb.h"
+#include "mpdqn/v1/learner_service.pb.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void Write(const fs::path& dir, const std::string& name, const std::string& bytes) {
+  fs::create_directories(dir);
+  std::ofstream(dir / name, std::ios::binary) << bytes;
+}
+
+void AddRecord(const google::protobuf::Message& m, std::string* out) {
+  const std::string s = m.SerializeAsString();
+  out->push_back(static_cast<char>(s.size() & 0xff));
+  out->push_back(static_cast<char>((s.size() >> 8) & 0xff));
+  *out += s;
+}
+
+std::string SessionScript(const std::string& domain, int params_per_env) {
+  std::string out;
+  mpdqn::v1::SessionRequest r;
+  r.set_request_id(1);
+  r.mutable_open()->set_domain(domain);
+  r.mutable_open()->set_num_envs(2);
+  r.mutable_open()->set_seed(7);
+  AddRecord(r, &out);
+  for (int step = 0; step < 4; ++step) {
+    r.Clear();
+    r.set_request_id(2 + step);
+    for (int e = 0; e < 2; ++e) {
+      r.mutable_step()->add_actions((step + e) % 3);
+      for (int j = 0; j < params_per_env; ++j) r.mutable_step()->add_params(0.1f * (j + step) - 0.2f);
+    }
+    AddRecord(r, &out);
+  }
+  r.Clear();
+  r.set_request_id(9);
+  r.mutable_reset()->add_env_indices(1);
+  AddRecord(r, &out);
+  return out;
+}
+
+mpdqn::Episode MakeEpisode(int s, int p, int k, int t) {
+  mpdqn::Episode e;
+  e.observation_size = s;
+  e.parameter_size = p;
+  e.score_size = k;
+  for (int i = 0; i < (t + 1) * s; ++i) e.observations.push_back(0.01f * (i % 50) - 0.2f);
+  for (int i = 0; i < t; ++i) e.actions.push_back(i % 3);
+  for (int i = 0; i < t * p; ++i) e.params.push_back(0.05f * (i % 7) - 0.1f);
+  for (int i = 0; i < t * k; ++i) e.scores.push_back(0.3f);
+  for (int i = 0; i < t; ++i) e.rewards.push_back(0.01 * i);
+  e.terminal = true;
+  return e;
+}
+
+std::string Submission(char selector, const mpdqn::Episode& e, int copies) {
+  mpdqn::v1::SubmitEpisodesRequest r;
+  r.set_actor_id("seed");
+  r.set_sequence(1);
+  r.set_stream_id(5);
+  for (int i = 0; i < copies; ++i) mpdqn::EpisodeToProto(e, r.add_episodes());
+  return std::string(1, selector) + r.SerializeAsString();
+}
+
+std::string Floats(const std::vector<float>& v) {
+  std::string out(v.size() * 4, '\0');
+  std::memcpy(out.data(), v.data(), out.size());
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: make_fuzz_seeds <corpus dir> <deploy/configs dir>\n");
+    return 2;
+  }
+  const fs::path corpus = argv[1], configs = argv[2];
+  const fs::path session = corpus / "fuzz_env_session";
+  Write(session, "platform", SessionScript("platform", 3));
+  Write(session, "goal", SessionScript("goal-v1", 4));
+  Write(session, "hfo", SessionScript("hfo", 5));
+  const fs::path episodes = corpus / "fuzz_episode_validation";
+  Write(episodes, "platform", Submission(0, MakeEpisode(9, 3, 0, 5), 2));
+  Write(episodes, "goal", Submission(1, MakeEpisode(17, 4, 0, 3), 1));
+  Write(episodes, "hfo", Submission(2, MakeEpisode(59, 5, 0, 4), 1));
+  Write(episodes, "platform_paddpg", Submission(3, MakeEpisode(9, 3, 3, 3), 1));
+  const fs::path config = corpus / "fuzz_config";
+  for (const auto& entry : fs::directory_iterator(configs)) {
+    if (entry.path().extension() != ".conf") continue;
+    std::ifstream in(entry.path());
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    Write(config, entry.path().stem().string(),
+          text + "\n--\nseed=3,epsilon_final=0.05,domain.scale_actions=true");
+  }
+  const fs::path steps = corpus / "fuzz_domain_steps";
+  const int params[] = {3, 4, 5};
+  for (int d = 0; d < 3; ++d) {
+    for (int variant = 0; variant < 6; ++variant) {
+      std::string bytes = {static_cast<char>(d), static_cast<char>(variant)};
+      for (int step = 0; step < 40; ++step) {
+        bytes.push_back(static_cast<char>(step % 3));
+        std::vector<float> x;
+        for (int j = 0; j < params[d]; ++j) x.push_back(0.9f * ((step * 7 + j * 3) % 11) / 10.0f - 0.4f);
+        bytes += Floats(x);
+      }
+      Write(steps, "d" + std::to_string(d) + "_v" + std::to_string(variant), bytes);
+    }
+  }
+  {
+    // Regression (found by this fuzzer): an HFO dash whose scaled direction overflows float32.
+    std::string bytes = {2, 0};
+    for (int step = 0; step < 30; ++step) {
+      bytes.push_back(0);
+      bytes += Floats({0.5f, -2.53e38f, 0.0f, 0.0f, 0.0f});
+    }
+    Write(steps, "regression_hfo_overflowing_direction", bytes);
+  }
+  const fs::path rounding = corpus / "fuzz_hfo_rounding";
+  std::string doubles;
+  for (double v : {45.12345, -36.5, 0.001, 1e-16, 123456.5, 99999.95, -0.0, 52.5, 3.0e14, 7.77e-7}) {
+    char b[8];
+    std::memcpy(b, &v, 8);
+    doubles.append(b, 8);
+  }
+  Write(rounding, "typical", doubles);
+  std::printf("seed corpora written under %s\n", corpus.c_str());
+  return 0;
+}
