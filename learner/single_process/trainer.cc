@@ -168,7 +168,11 @@ absl::Status Trainer::Train(
     if (config_.eval_every > 0 && counted > 0 &&
         before / config_.eval_every != p.episodes / config_.eval_every &&
         p.episodes < config_.episodes) {
+      const absl::Time eval_start = absl::Now();
       ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
+      p.eval_s += absl::ToDoubleSeconds(absl::Now() - eval_start);
+      p.updates = core_->updates();
+      p.elapsed_s = absl::ToDoubleSeconds(absl::Now() - start);
       if (on_eval) on_eval(p, e);
     }
     if (absl::Now() - last_report >= absl::Seconds(progress_every_s)) {

@@ -52,6 +52,7 @@ struct TrainProgress {
   int64_t episodes = 0, steps = 0, updates = 0;
   double recent_return = 0.0, recent_p_goal = 0.0;  // over the last 100 episodes
   double epsilon = 0.0, q_loss = 0.0, elapsed_s = 0.0;
+  double eval_s = 0.0;  // of elapsed_s, the time spent in periodic evaluations
 };
 
 class Trainer {

@@ -7,10 +7,14 @@
 # reference's figures from ../shared/golden/curves when that folder is there.
 #   tools/experiments/loop_check.sh [--seeds "1 2 ... 10"] [--episodes 3000] [--eval-episodes 1000]
 #        [--set key=value,...] [--jobs 2] [--out DIR] [--config FILE] [--train-args "..."]
+#        [--eval-every N [--target 0.95]]   periodic greedy evaluations (100 episodes every N):
+#                                           reports the first episode and the training seconds
+#                                           (evaluations excluded) at which one reached --target
 # Raw output: DIR/<seed>.jsonl (mpdqn-train --metrics with one record per episode), DIR/summary.json.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 seeds="1 2 3 4 5 6 7 8 9 10" episodes=3000 eval_episodes=1000 set="" jobs=2 train_args=""
+eval_every=0 target=0.95
 config=deploy/configs/platform_mpdqn.conf
 out=runs/loop-check-$(date +%Y%m%d-%H%M%S)
 while (($#)); do
@@ -23,6 +27,8 @@ while (($#)); do
     --out) out=$2; shift 2 ;;
     --config) config=$2; shift 2 ;;
     --train-args) train_args=$2; shift 2 ;;
+    --eval-every) eval_every=$2; shift 2 ;;
+    --target) target=$2; shift 2 ;;
     *) echo "loop_check: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -33,7 +39,7 @@ echo "[loop_check] $config, $episodes episodes, seeds: $seeds, --set '$set' -> $
 run_one() {
   local seed=$1 start=$SECONDS
   "$train" --config "$config" --seed "$seed" --episodes "$episodes" --episode_metrics \
-    --set "eval_episodes=$eval_episodes${set:+,$set}" --metrics "$out/$seed.jsonl" \
+    --set "eval_episodes=$eval_episodes,eval_every=$eval_every${set:+,$set}" --metrics "$out/$seed.jsonl" \
     --progress_every_s 600 $train_args >"$out/$seed.out" 2>"$out/$seed.log"
   echo "{\"seed\":$seed,\"wall_s\":$((SECONDS - start))}" >"$out/$seed.wall.json"
   echo "[loop_check] seed $seed done in $((SECONDS - start)) s: $(grep -o 'mean return [0-9.]*' "$out/$seed.out")"
@@ -45,26 +51,28 @@ for seed in $seeds; do
   if ((running >= jobs)); then wait -n; running=$((running - 1)); fi
 done
 wait
-python3 - "$out" "$episodes" $seeds <<'EOF'
+python3 - "$out" "$episodes" "$target" $seeds <<'EOF'
 import json, os, statistics, sys
-out, episodes, seeds = sys.argv[1], int(sys.argv[2]), [int(s) for s in sys.argv[3:]]
+out, episodes, target, seeds = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), [int(s) for s in sys.argv[4:]]
 def last100(returns, at):
     w = returns[max(0, at - 100):at]
     return sum(w) / len(w) if w else float("nan")
 rows = []
 for seed in seeds:
-    returns, lengths, final = [], [], None
+    returns, lengths, final, reached = [], [], None, None
     for line in open(os.path.join(out, f"{seed}.jsonl")):
         r = json.loads(line)
         if r["kind"] == "episode":
             returns.append(r["return"]); lengths.append(r["length"])
         elif r["kind"] == "final_eval":
             final = r
+        elif r["kind"] == "periodic_eval" and reached is None and r["mean_return"] >= target:
+            reached = {"episode": r["train_episodes"], "train_s": r["train_s"], "elapsed_s": r["elapsed_s"]}
     wall = json.load(open(os.path.join(out, f"{seed}.wall.json")))["wall_s"]
     rows.append({"seed": seed, "greedy_return": final["mean_return"],
                  "train_last100": {str(a): last100(returns, a) for a in (1000, 1500, episodes)},
                  "mean_length": sum(lengths) / len(lengths), "wall_s": wall,
-                 "updates": final.get("updates")})
+                 "updates": final.get("updates"), "reached_target": reached})
 print(f"{'seed':>4} {'greedy':>7} {'r100@1000':>9} {'r100@1500':>9} {'r100@' + str(episodes):>9} {'len':>5} {'wall s':>6}")
 for r in rows:
     t = r["train_last100"]
@@ -84,6 +92,14 @@ if os.path.exists(ref):
         ln = statistics.mean(sum(r["train_lengths"]) / len(r["train_lengths"]) for r in per)
         print(f"reference (seeds {','.join(str(r['seed']) for r in per)}, 500 greedy episodes): "
               f"greedy {gm:.3f}, r100@1000 {at(1000):.3f}, @1500 {at(1500):.3f}, @3000 {at(3000):.3f}, len {ln:.2f}")
+hit = [r["reached_target"] for r in rows if r["reached_target"]]
+if hit:
+    ts = sorted(h["train_s"] for h in hit); eps = sorted(h["episode"] for h in hit)
+    print(f"greedy >= {target} (periodic evaluation) reached by {len(hit)}/{len(rows)} runs: training seconds median "
+          f"{statistics.median(ts):.1f} (range {ts[0]:.1f}-{ts[-1]:.1f}), episodes median {statistics.median(eps):.0f} "
+          f"(range {eps[0]}-{eps[-1]})")
+elif any(r["kind"] == "periodic_eval" for r in map(json.loads, open(os.path.join(out, f"{seeds[0]}.jsonl")))):
+    print(f"greedy >= {target} (periodic evaluation) reached by 0/{len(rows)} runs")
 json.dump({"episodes": episodes, "runs": rows, "mean_greedy_return": statistics.mean(g)},
           open(os.path.join(out, "summary.json"), "w"), indent=1)
 EOF

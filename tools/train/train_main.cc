@@ -41,9 +41,11 @@ std::string EvalJson(const char* kind, const learner::TrainProgress& p,
   return absl::StrFormat(
       "{\"kind\":\"%s\",\"train_episodes\":%d,\"updates\":%d,\"eval_episodes\":%d,"
       "\"mean_return\":%.6f,\"std_return\":%.6f,\"p_goal\":%.4f,\"mean_steps_to_goal\":%.3f,"
-      "\"steps_to_goal_per_episode\":%.3f,\"mean_length\":%.3f,\"eval_seconds\":%.2f}",
+      "\"steps_to_goal_per_episode\":%.3f,\"mean_length\":%.3f,\"eval_seconds\":%.2f,"
+      "\"elapsed_s\":%.3f,\"train_s\":%.3f}",
       kind, p.episodes, p.updates, e.episodes, e.mean_return, e.std_return, e.p_goal,
-      e.mean_steps_to_goal, e.steps_to_goal_per_episode, e.mean_length, e.seconds);
+      e.mean_steps_to_goal, e.steps_to_goal_per_episode, e.mean_length, e.seconds, p.elapsed_s,
+      p.elapsed_s - p.eval_s);
 }
 
 absl::Status Run() {
