@@ -52,4 +52,8 @@ inline constexpr double kMaxEpisodeValueMagnitude = 1e6;
 absl::Status ValidateEpisode(const Episode& episode, const EpisodeLimits& limits,
                              std::string* kind = nullptr);
 
+// The same checks for transition t of an episode that may still be in progress (shape, t
+// within the arrays and the length limit, its action, the values of s_t, s_t+1, x_t, α_t, r_t).
+absl::Status ValidateTransition(const Episode& episode, int64_t t, const EpisodeLimits& limits);
+
 }  // namespace mpdqn

@@ -54,7 +54,6 @@ class VectorEnv {
                     float* observations, float* final_observations, EnvStep* results,
                     std::string* error_kind = nullptr);
 
-
  private:
   VectorEnv() = default;
 

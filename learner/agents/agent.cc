@@ -6,6 +6,7 @@
 #include <torch/utils.h>
 
 #include "absl/strings/str_cat.h"
+#include "common/nets/mlp.h"
 #include "common/status.h"
 #include "learner/agents/paddpg_agent.h"
 #include "learner/agents/pdqn_agent.h"
@@ -46,24 +47,16 @@ absl::Status AgentConfig::Validate() const {
 
 namespace {
 
-torch::nn::init::NonlinearityType Gain(nets::Activation a) {
-  return a == nets::Activation::kReLU ? torch::nn::init::NonlinearityType(torch::kReLU)
-                                      : torch::nn::init::NonlinearityType(torch::kLeakyReLU);
-}
-
-// Our output-layer convention (MlpConfig::output_init_std): > 0 normal, 0 zeros, < 0 keep
-// PyTorch's default Linear init. Only normal_ draws from the generator.
-void InitOutput(torch::nn::Linear& layer, double std) {
-  if (std > 0.0) {
-    torch::nn::init::normal_(layer->weight, 0.0, std);
-  } else if (std == 0.0) {
-    torch::nn::init::zeros_(layer->weight);
-  }
+// Hidden layers as the reference's kaiming_normal_(w, nonlinearity=activation): with its
+// default a = 0 the leaky-ReLU gain is ReLU's, sqrt(2), so one call serves both (as in Mlp).
+void KaimingHidden(torch::nn::Linear& layer) {
+  torch::nn::init::kaiming_normal_(layer->weight, 0.0, torch::kFanIn, torch::kReLU);
   torch::nn::init::zeros_(layer->bias);
 }
 
 // The reference's QActor / MultiPassQActor: every Linear constructed (default init), then
-// kaiming-normal hidden weights, zero hidden biases, the output layer, in that order.
+// kaiming-normal hidden weights, zero hidden biases, the output layer (nets::InitOutputLayer:
+// only its normal_ case draws), in that order.
 std::vector<torch::nn::Linear> ReferenceQActor(const nets::NetworkConfig& c) {
   std::vector<torch::nn::Linear> layers;
   int64_t in = c.state_size + c.param_size();
@@ -72,11 +65,8 @@ std::vector<torch::nn::Linear> ReferenceQActor(const nets::NetworkConfig& c) {
     in = h;
   }
   layers.emplace_back(in, c.num_actions());
-  for (size_t i = 0; i + 1 < layers.size(); ++i) {
-    torch::nn::init::kaiming_normal_(layers[i]->weight, 0.0, torch::kFanIn, Gain(c.q_activation));
-    torch::nn::init::zeros_(layers[i]->bias);
-  }
-  InitOutput(layers.back(), c.q_output_std);
+  for (size_t i = 0; i + 1 < layers.size(); ++i) KaimingHidden(layers[i]);
+  nets::InitOutputLayer(layers.back(), c.q_output_std);
   return layers;
 }
 
@@ -91,11 +81,8 @@ std::vector<torch::nn::Linear> ReferenceParamActor(const nets::NetworkConfig& c)
   }
   layers.emplace_back(in, c.param_size());
   torch::nn::Linear passthrough(c.state_size, c.param_size());
-  for (size_t i = 0; i + 1 < layers.size(); ++i) {
-    torch::nn::init::kaiming_normal_(layers[i]->weight, 0.0, torch::kFanIn, Gain(c.actor_activation));
-    torch::nn::init::zeros_(layers[i]->bias);
-  }
-  InitOutput(layers.back(), c.actor_output_std);
+  for (size_t i = 0; i + 1 < layers.size(); ++i) KaimingHidden(layers[i]);
+  nets::InitOutputLayer(layers.back(), c.actor_output_std);
   return layers;
 }
 

@@ -1,7 +1,6 @@
 #include "learner/replay/replay_memory.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
@@ -83,18 +82,7 @@ absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
 }
 
 absl::Status ReplayMemory::InsertTransition(const Episode& e, int64_t t, bool ended) {
-  const int s = config_.observation_size, p = config_.parameter_size, k = config_.score_size;
-  if (e.observation_size != s || e.parameter_size != p || e.score_size != k || t < 0 ||
-      t >= e.length() || e.observations.size() < static_cast<size_t>((t + 2) * s) ||
-      e.params.size() < static_cast<size_t>((t + 1) * p) ||
-      e.scores.size() < static_cast<size_t>((t + 1) * k) || e.rewards.size() <= static_cast<size_t>(t)) {
-    return absl::InvalidArgumentError(absl::StrCat("transition ", t, " is not in the episode"));
-  }
-  if (e.actions[t] < 0 || e.actions[t] >= config_.num_actions) {
-    return absl::InvalidArgumentError(absl::StrCat("actions[", t, "] = ", e.actions[t],
-                                                   " outside [0, ", config_.num_actions, ")"));
-  }
-  if (!std::isfinite(e.rewards[t])) return absl::InvalidArgumentError("reward is not finite");
+  RETURN_IF_ERROR(ValidateTransition(e, t, config_.limits()));
   Store(e, t, ended && (e.terminal || config_.truncation_as_terminal), 0.0);
   return absl::OkStatus();
 }

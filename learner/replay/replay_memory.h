@@ -57,8 +57,8 @@ class ReplayMemory {
   // Appends transition t of `episode` (which may still be in progress) as it happens: the
   // reference's per-step loop. `ended`: t is the episode's last transition and the episode is
   // over (its `terminal` flag then applies). The Monte-Carlo return is not known yet and is
-  // stored as 0, so this is only for one-step targets (β = 0). The episode is the caller's
-  // own (single process); only transition t's action and values are checked here.
+  // stored as 0, so this is only for one-step targets (β = 0). Transition t is checked against
+  // limits() (ValidateTransition), nothing stored if it fails.
   absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
 
   int64_t size() const { return size_; }

@@ -143,13 +143,15 @@ absl::Status Learner::Submit(const std::string& actor_id,
       return absl::InvalidArgumentError(absl::StrCat("episode ", i, ": ", s.message()));
     }
   }
+  bool too_many_actors;
   {
     absl::MutexLock lock(&stats_mu_);
-    if (actors_.size() >= kMaxActors && actors_.find(actor_id) == actors_.end()) {
-      ++errors_["too_many_actors"];
-      return absl::ResourceExhaustedError(
-          absl::StrCat("the learner tracks at most ", kMaxActors, " actor ids"));
-    }
+    too_many_actors = actors_.size() >= kMaxActors && actors_.find(actor_id) == actors_.end();
+  }
+  if (too_many_actors) {
+    CountError("too_many_actors");
+    return absl::ResourceExhaustedError(
+        absl::StrCat("the learner tracks at most ", kMaxActors, " actor ids"));
   }
   if (!evaluation) {
     ++waiting_submissions_;

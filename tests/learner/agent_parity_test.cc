@@ -128,9 +128,7 @@ AgentConfig ConfigFrom(const Struct& root) {
   n.algorithm = nets::ParseAlgorithm(base).value();
   n.state_size = static_cast<int64_t>(Num(c, "state_dim"));
   n.param_sizes = Ints(Field(c, "param_sizes"));
-  auto act = [](const std::string& s) {
-    return s == "relu" ? nets::Activation::kReLU : nets::Activation::kLeakyReLU;
-  };
+  auto act = [](const std::string& s) { return nets::ParseActivation(s).value(); };
   a.batch_size = static_cast<int64_t>(Num(c, "batch_size"));
   a.gamma = Num(c, "gamma");
   a.beta = Field(c, "beta").has_null_value() ? 0.0 : Num(c, "beta");

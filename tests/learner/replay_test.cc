@@ -129,6 +129,38 @@ TEST(ReplayMemory, RejectsEpisodesOutsideTheDomain) {
   EXPECT_EQ(m.size(), 4);
 }
 
+// Per-step insertion checks transition t alone, with the same limits and messages.
+TEST(ReplayMemory, InsertTransitionChecksTheStepItStores) {
+  ReplayConfig c = Config(10);
+  c.max_episode_length = 3;
+  ReplayMemory m(c);
+  Episode e = MakeEpisode({1, 2, 3}, true);
+  EXPECT_TRUE(m.InsertTransition(e, 0, false).ok());
+  EXPECT_EQ(m.size(), 1);
+  EXPECT_EQ(m.stored_return(0), 0.0f);  // Monte-Carlo return unknown yet
+  EXPECT_EQ(m.stored_terminal(0), 0.0f);
+  auto refused = [&](const Episode& ep, int64_t t, const std::string& names) {
+    absl::Status s = m.InsertTransition(ep, t, false);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << names;
+    EXPECT_TRUE(absl::StrContains(s.message(), names)) << s.message();
+  };
+  refused(e, 3, "transition 3 is not in the episode");
+  refused(MakeEpisode({1, 1, 1, 1}, true), 3, "past the domain's limit of 3");
+  Episode bad = e;
+  bad.actions[1] = 2;
+  refused(bad, 1, "actions[1] = 2 outside [0, 2)");
+  bad = e;
+  bad.observations[5] = std::nanf("");  // s_2, element 1
+  refused(bad, 1, "observations[5] is nan");
+  bad = e;
+  bad.rewards[2] = 1e9;
+  refused(bad, 2, "rewards[2]");
+  refused(MakeEpisode({1, 2}, true, 3), 0, "observation_size 3");
+  EXPECT_EQ(m.size(), 1);
+  EXPECT_TRUE(m.InsertTransition(e, 2, true).ok());
+  EXPECT_EQ(m.stored_terminal(1), 1.0f);
+}
+
 TEST(ReplayMemory, SamplingIsUniformWithReplacement) {
   // 10 slots, 200 000 draws: each count within 3% of 20 000 (≈ 4.5 standard deviations).
   ReplayMemory m(Config(10));
