@@ -4,7 +4,7 @@ add_subdirectory(domains)
 # The session logic without transport: also what in-process training steps through.
 add_library(mpdqn_env_session STATIC env_session.cc env_stats.cc spec_convert.cc)
 add_library(mpdqn::env_session ALIAS mpdqn_env_session)
-target_link_libraries(mpdqn_env_session PUBLIC mpdqn::domains mpdqn::proto)
+target_link_libraries(mpdqn_env_session PUBLIC mpdqn::domains mpdqn::proto PRIVATE mpdqn::wire)
 
 add_library(mpdqn_env_service STATIC env_service.cc)
 add_library(mpdqn::env_service ALIAS mpdqn_env_service)

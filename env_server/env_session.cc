@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status.h"
+#include "common/wire/status_wire.h"
 #include "env_server/spec_convert.h"
 
 namespace mpdqn {
@@ -31,8 +32,7 @@ void EnvSession::Handle(const v1::SessionRequest& request, v1::SessionResponse* 
   }
   if (!status.ok()) {
     response->clear_response();
-    response->mutable_error()->set_code(static_cast<int>(status.code()));
-    response->mutable_error()->set_message(std::string(status.message()));
+    StatusToProto(status, response->mutable_error());
     stats_->Error(kind.empty() ? "other" : kind);
   }
 }

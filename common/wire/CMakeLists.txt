@@ -1,4 +1,11 @@
-# mpdqn::wire — conversions between in-memory types and mpdqn.v1 messages.
-add_library(mpdqn_wire STATIC episode_wire.cc)
+# mpdqn::wire — conversions between in-memory types and mpdqn.v1 messages, each written once:
+# episodes and statuses (torch-free), networks and weights (mpdqn::policy_wire, LibTorch).
+add_library(mpdqn_wire STATIC episode_wire.cc status_wire.cc)
 add_library(mpdqn::wire ALIAS mpdqn_wire)
 target_link_libraries(mpdqn_wire PUBLIC mpdqn::common mpdqn::proto)
+
+if(NOT MPDQN_FUZZ)
+  add_library(mpdqn_policy_wire STATIC policy_wire.cc)
+  add_library(mpdqn::policy_wire ALIAS mpdqn_policy_wire)
+  target_link_libraries(mpdqn_policy_wire PUBLIC mpdqn::nets mpdqn::proto)
+endif()

@@ -2,13 +2,13 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status.h"
+#include "common/wire/status_wire.h"
 
 namespace mpdqn {
 
 absl::Status ResponseStatus(const v1::SessionResponse& response) {
-  if (!response.has_error() || response.error().code() == 0) return absl::OkStatus();
-  return absl::Status(static_cast<absl::StatusCode>(response.error().code()),
-                      response.error().message());
+  if (!response.has_error()) return absl::OkStatus();
+  return StatusFromProto(response.error());
 }
 
 EnvSessionStream::~EnvSessionStream() {

@@ -214,17 +214,6 @@ std::shared_ptr<const PolicySnapshot> Learner::WaitForPolicy(uint64_t known_vers
   return policy_;
 }
 
-void Learner::FillArchitecture(v1::NetworkArchitecture* out) const {
-  const nets::NetworkConfig& n = config_.core.agent.networks;
-  out->set_algorithm(nets::AlgorithmName(n.algorithm));
-  out->set_state_size(n.state_size);
-  out->mutable_param_sizes()->Assign(n.param_sizes.begin(), n.param_sizes.end());
-  out->mutable_q_hidden()->Assign(n.q_hidden.begin(), n.q_hidden.end());
-  out->mutable_actor_hidden()->Assign(n.actor_hidden.begin(), n.actor_hidden.end());
-  out->set_q_activation(nets::ActivationName(n.q_activation));
-  out->set_actor_activation(nets::ActivationName(n.actor_activation));
-}
-
 void Learner::FillStatus(v1::LearnerStatusResponse* out) {
   const nets::NetworkConfig& n = config_.core.agent.networks;
   out->set_algorithm(nets::AlgorithmName(n.algorithm));

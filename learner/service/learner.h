@@ -69,7 +69,7 @@ class Learner {
   // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
   std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
                                                       absl::Duration max_wait);
-  void FillArchitecture(v1::NetworkArchitecture* out) const;
+  const nets::NetworkConfig& networks() const { return config_.core.agent.networks; }
   uint64_t global_episodes() const { return global_episodes_.load(); }
   double epsilon() const { return config_.epsilon.Value(global_episodes()); }
   void FillStatus(v1::LearnerStatusResponse* out);

@@ -1,6 +1,8 @@
 #include "learner/service/learner_service.h"
 
 #include "common/grpc/grpc_util.h"
+#include "common/wire/policy_wire.h"
+#include "common/wire/status_wire.h"
 
 namespace mpdqn::learner {
 
@@ -23,10 +25,7 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     absl::Status s = learner_->Submit(actor, request.episodes(), request.evaluation(),
                                       absl::Seconds(30), request.stream_id(), request.sequence());
     response.set_accepted(s.ok());
-    if (!s.ok()) {
-      response.mutable_error()->set_code(static_cast<int>(s.code()));
-      response.mutable_error()->set_message(std::string(s.message()));
-    }
+    if (!s.ok()) StatusToProto(s, response.mutable_error());
     response.set_global_episodes(learner_->global_episodes());
     if (!stream->Write(response)) break;
   }
@@ -48,13 +47,8 @@ grpc::Status LearnerServiceImpl::WatchPolicy(grpc::ServerContext* context,
     update.set_global_episodes(learner_->global_episodes());
     update.set_epsilon(learner_->epsilon());
     if (first || snapshot->version != sent_version) {
-      learner_->FillArchitecture(update.mutable_architecture());
-      for (const nets::NamedTensor& t : snapshot->tensors) {
-        v1::Tensor* out = update.add_tensors();
-        out->set_name(t.name);
-        out->mutable_shape()->Assign(t.shape.begin(), t.shape.end());
-        out->mutable_data()->Assign(t.data.begin(), t.data.end());
-      }
+      ArchitectureToProto(learner_->networks(), update.mutable_architecture());
+      TensorsToProto(snapshot->tensors, update.mutable_tensors());
       sent_version = snapshot->version;
       first = false;
     }

@@ -1,0 +1,92 @@
+// The actor process's runtime without flags: sessions on env servers (round-robin, reconnect
+// with backoff), a CPU copy of the learner's policy refreshed between steps (PolicyWatcher),
+// exploration as the paper's, and finished episodes streamed to the learner (EpisodeSink).
+// The episodes in flight in a lost environment session are dropped (and counted); nothing
+// acknowledged is lost. mpdqn-actor is flag parsing around RunActor.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "actor/backoff.h"
+#include "common/episode_window.h"
+#include "common/exploration_config.h"
+#include "common/grpc/grpc_util.h"
+#include "common/rate_meter.h"
+#include "mpdqn/v1/actor_service.grpc.pb.h"
+
+namespace mpdqn::actor {
+
+struct ActorConfig {
+  std::string domain = "platform";
+  std::vector<std::pair<std::string, std::string>> domain_options;  // sent with OpenSession
+  ExplorationConfig exploration;
+  ChannelConfig learner;                 // target, token, TLS
+  std::vector<ChannelConfig> env_servers;  // tried round-robin
+  int num_envs = 8;
+  // Environment i of session n gets seed + n · kSessionSeedStride + i; exploration seed + n + 1.
+  uint64_t seed = 1;
+  std::string actor_id;    // required
+  bool evaluation = false;  // greedy, no exploration; episodes only scored by the learner
+  int eval_round = 100;     // evaluation: episodes per round, then eval_pause
+  absl::Duration eval_pause = absl::Seconds(5);
+  int64_t max_episodes = 0;  // 0 = until stopped
+  size_t submit_window = 4;  // requests in flight to the learner
+  absl::Duration ack_timeout = absl::Seconds(90);
+  absl::Duration env_connect_timeout = absl::Seconds(2);
+  // How long to wait for the learner's acknowledgements at the end (after a stop: stop_flush).
+  absl::Duration final_flush = absl::Seconds(120), stop_flush = absl::Seconds(5);
+  BackoffConfig backoff;
+  absl::Status Validate() const;
+};
+// A reconnected session gets fresh seeds, never a replay of the previous trajectories.
+inline constexpr uint64_t kSessionSeedStride = 100003;
+
+// Figures the actor keeps while it runs; ActorStatusService reports them.
+class ActorFigures {
+ public:
+  void Fill(v1::ActorStatusResponse* out);
+  absl::Mutex mu;
+  v1::ActorStatusResponse status ABSL_GUARDED_BY(mu);
+  EpisodeWindow recent ABSL_GUARDED_BY(mu);
+  RateMeter steps;
+  const absl::Time start = absl::Now();
+};
+
+class ActorStatusService final : public v1::ActorService::Service {
+ public:
+  ActorStatusService(ActorFigures* figures, std::string token)
+      : figures_(figures), token_(std::move(token)) {}
+  grpc::Status GetStatus(grpc::ServerContext* context, const v1::ActorStatusRequest*,
+                         v1::ActorStatusResponse* out) override;
+
+ private:
+  ActorFigures* figures_;
+  const std::string token_;
+};
+
+struct ActorSummary {
+  int64_t episodes = 0;           // finished and handed to the sink
+  int64_t accepted_episodes = 0;  // acknowledged by the learner
+  int64_t accepted_steps = 0;
+  size_t unacknowledged = 0;
+  int64_t dropped = 0;  // in flight in lost sessions
+  uint64_t rejected = 0;
+  int64_t sessions = 0;
+  double mean_return = 0.0, p_goal = 0.0;
+  std::string ToJson(const std::string& actor_id) const;
+};
+
+// Runs until `stop` or max_episodes, then flushes. Errors only for a bad config or a policy
+// whose architecture this actor cannot build; env server and learner failures are retried.
+// `figures` (may be null) is kept up to date for a status service.
+absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atomic<bool>& stop,
+                                      ActorFigures* figures = nullptr);
+
+}  // namespace mpdqn::actor

@@ -1,0 +1,139 @@
+#include "actor/policy_watcher.h"
+
+#include <cmath>
+#include <random>
+
+#include "common/wire/policy_wire.h"
+#include "spdlog/spdlog.h"
+
+namespace mpdqn::actor {
+
+PolicyWatcher::PolicyWatcher(PolicyWatcherConfig config, const std::atomic<bool>* stop)
+    : config_(std::move(config)), stop_(stop) {
+  thread_ = std::thread(&PolicyWatcher::Run, this);
+}
+
+PolicyWatcher::~PolicyWatcher() { Stop(); }
+
+void PolicyWatcher::Stop() {
+  stopping_ = true;
+  {
+    absl::MutexLock lock(&mu_);
+    if (context_) context_->TryCancel();
+  }
+  if (thread_.joinable()) thread_.join();
+}
+
+void PolicyWatcher::Run() {
+  Backoff backoff(std::random_device{}(), &stopping_, config_.backoff);
+  while (!stopping()) {
+    auto channel = MakeChannel(config_.channel);
+    if (!channel.ok()) {
+      spdlog::error("policy stream: {}", channel.status().ToString());
+      return;
+    }
+    auto stub = v1::LearnerService::NewStub(*channel);
+    grpc::ClientContext context;
+    PrepareContext(&context, config_.channel, absl::InfiniteDuration());
+    v1::WatchPolicyRequest request;
+    request.set_actor_id(config_.actor_id);
+    {
+      absl::MutexLock lock(&mu_);
+      if (stopping()) break;
+      context_ = &context;
+      ++streams_opened_;
+    }
+    auto reader = stub->WatchPolicy(&context, request);
+    v1::PolicyUpdate update;
+    while (!stopping() && reader->Read(&update)) {
+      backoff.Reset();
+      absl::Status refused;
+      std::shared_ptr<const std::vector<nets::NamedTensor>> tensors;
+      if (update.tensors_size() > 0) {
+        auto parsed = TensorsFromProto(update.tensors());
+        if (parsed.ok()) {
+          refused = ArchitectureFromProto(update.architecture()).status();
+          tensors = std::make_shared<const std::vector<nets::NamedTensor>>(std::move(*parsed));
+        } else {
+          refused = parsed.status();
+        }
+      }
+      absl::MutexLock lock(&mu_);
+      if (!refused.ok()) {
+        if (refused_++ == 0 || refused_ % 100 == 0) {
+          spdlog::error("policy version {} refused ({} so far): {}", update.version(), refused_,
+                        refused.ToString());
+        }
+        continue;
+      }
+      if (std::isfinite(update.epsilon()) && update.epsilon() >= 0.0 && update.epsilon() <= 1.0) {
+        epsilon_ = update.epsilon();
+      }
+      if (tensors) {
+        version_ = update.version();
+        architecture_ = update.architecture();
+        tensors_ = std::move(tensors);
+        has_weights_ = true;
+      }
+    }
+    if (stopping()) context.TryCancel();
+    grpc::Status s = reader->Finish();
+    {
+      absl::MutexLock lock(&mu_);
+      context_ = nullptr;
+    }
+    if (!stopping()) {
+      spdlog::warn("policy stream from {} ended ({}); reconnecting", config_.channel.target,
+                   s.error_message());
+      backoff.Wait();
+    }
+  }
+}
+
+bool PolicyWatcher::WaitForWeights(absl::Duration timeout) {
+  absl::MutexLock lock(&mu_);
+  mu_.AwaitWithTimeout(absl::Condition(&has_weights_), timeout);
+  return has_weights_;
+}
+
+v1::NetworkArchitecture PolicyWatcher::architecture() {
+  absl::MutexLock lock(&mu_);
+  return architecture_;
+}
+
+absl::Status PolicyWatcher::ApplyNewest(nets::PolicyNetworks& policy, uint64_t* applied_version,
+                                        double* epsilon) {
+  std::shared_ptr<const std::vector<nets::NamedTensor>> tensors;
+  uint64_t version;
+  {
+    absl::MutexLock lock(&mu_);
+    if (epsilon) *epsilon = epsilon_;
+    if (!has_weights_ || version_ == *applied_version) return absl::OkStatus();
+    tensors = tensors_;
+    version = version_;
+  }
+  *applied_version = version;
+  return nets::ImportParameters(*tensors, policy->ActingModules());
+}
+
+uint64_t PolicyWatcher::version() {
+  absl::MutexLock lock(&mu_);
+  return version_;
+}
+
+double PolicyWatcher::epsilon() {
+  absl::MutexLock lock(&mu_);
+  return epsilon_;
+}
+
+int64_t PolicyWatcher::refused() {
+  absl::MutexLock lock(&mu_);
+  return refused_;
+}
+
+int64_t PolicyWatcher::streams_opened() {
+  absl::MutexLock lock(&mu_);
+  return streams_opened_;
+}
+
+}  // namespace mpdqn::actor
