@@ -1,10 +1,10 @@
 #include "learner/service/learner.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <fstream>
 #include <numeric>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "common/status.h"
@@ -26,7 +26,6 @@ uint64_t ResidentBytes() {
 absl::Status LearnerConfig::Validate() const {
   RETURN_IF_ERROR(core.Validate());
   if (publish_every < 1) return absl::InvalidArgumentError("publish_every must be >= 1");
-  if (max_update_backlog < 0) return absl::InvalidArgumentError("max_update_backlog must be >= 0");
   if (checkpoint_every < 0 || keep_checkpoints < 1) {
     return absl::InvalidArgumentError("checkpoint_every must be >= 0 and keep_checkpoints >= 1");
   }
@@ -34,7 +33,10 @@ absl::Status LearnerConfig::Validate() const {
 }
 
 Learner::Learner(const LearnerConfig& config, torch::Device device)
-    : config_(config), device_(device), core_(std::make_unique<LearnerCore>(config.core, device)) {
+    : config_(config),
+      device_(device),
+      checkpoints_(config.checkpoint_dir, config.keep_checkpoints),
+      core_(std::make_unique<LearnerCore>(config.core, device)) {
   MPDQN_CHECK_OK(config.Validate());
   absl::MutexLock lock(&core_mu_);
   Publish();
@@ -157,13 +159,11 @@ absl::Status Learner::Submit(const std::string& actor_id,
     ++waiting_submissions_;
     absl::MutexLock lock(&core_mu_);
     --waiting_submissions_;
-    if (config_.max_update_backlog > 0) {
-      auto caught_up = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
-        return stopping_ || core_->UpdatesOwed() <= config_.max_update_backlog;
-      };
-      if (!core_mu_.AwaitWithTimeout(absl::Condition(&caught_up), max_wait)) {
-        return absl::DeadlineExceededError("learner is behind on updates; resubmit later");
-      }
+    auto caught_up = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
+      return stopping_ || core_->CanInsert();
+    };
+    if (!core_mu_.AwaitWithTimeout(absl::Condition(&caught_up), max_wait)) {
+      return absl::DeadlineExceededError("learner is behind on updates; resubmit later");
     }
     if (stopping_) return absl::UnavailableError("learner is shutting down");
     if (stream_id != 0) {
@@ -273,62 +273,26 @@ absl::StatusOr<std::string> Learner::WriteCheckpoint() {
   if (config_.checkpoint_dir.empty()) {
     return absl::FailedPreconditionError("no --checkpoint_dir configured");
   }
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(config_.checkpoint_dir, ec);
-  std::string path;
-  {
-    absl::MutexLock lock(&core_mu_);
-    path = absl::StrCat(config_.checkpoint_dir, "/checkpoint-", core_->updates(), ".pt");
-    const std::string tmp = path + ".tmp";
-    RETURN_IF_ERROR(core_->agent().Save(tmp));
-    // The global episode count (it drives ε) goes beside the checkpoint, written first.
-    {
-      std::ofstream meta(path + ".meta.tmp");
-      meta << "global_episodes " << global_episodes() << "\n";
-      if (!meta) return absl::InternalError("writing checkpoint metadata");
-    }
-    fs::rename(path + ".meta.tmp", path + ".meta", ec);
-    fs::rename(tmp, path, ec);
-    if (ec) return absl::InternalError(absl::StrCat("renaming checkpoint: ", ec.message()));
-  }
-  std::vector<fs::path> all;
-  for (const auto& entry : fs::directory_iterator(config_.checkpoint_dir, ec)) {
-    if (entry.path().extension() == ".pt") all.push_back(entry.path());
-  }
-  std::sort(all.begin(), all.end(), [](const fs::path& a, const fs::path& b) {
-    return fs::last_write_time(a) > fs::last_write_time(b);
-  });
-  for (size_t i = config_.keep_checkpoints; i < all.size(); ++i) {
-    fs::remove(all[i], ec);
-    fs::remove(all[i].string() + ".meta", ec);
-  }
-  return path;
+  absl::MutexLock lock(&core_mu_);
+  // The global episode count (it drives ε) goes beside the checkpoint.
+  return checkpoints_.Write(
+      core_->updates(), [&](const std::string& tmp) { return core_->agent().Save(tmp); },
+      {{"global_episodes", absl::StrCat(global_episodes())}});
 }
 
 absl::Status Learner::Resume() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path newest;
-  for (const auto& entry : fs::directory_iterator(config_.checkpoint_dir, ec)) {
-    if (entry.path().extension() != ".pt") continue;
-    if (newest.empty() || fs::last_write_time(entry.path()) > fs::last_write_time(newest)) {
-      newest = entry.path();
-    }
-  }
-  if (newest.empty()) {
-    return absl::NotFoundError(absl::StrCat("no checkpoint in '", config_.checkpoint_dir, "'"));
-  }
+  ASSIGN_OR_RETURN(StoredCheckpoint newest, checkpoints_.Newest());
   absl::MutexLock lock(&core_mu_);
-  RETURN_IF_ERROR(core_->agent().Load(newest.string()));
+  RETURN_IF_ERROR(core_->agent().Load(newest.path));
   core_->RestartRateLimit();
   RefreshFigures();
-  std::ifstream meta(newest.string() + ".meta");
-  std::string key;
   uint64_t episodes = 0;
-  if (meta >> key >> episodes && key == "global_episodes") global_episodes_ = episodes;
+  if (auto it = newest.metadata.find("global_episodes");
+      it != newest.metadata.end() && absl::SimpleAtoi(it->second, &episodes)) {
+    global_episodes_ = episodes;
+  }
   Publish();
-  spdlog::info("resumed from {} at {} updates, {} episodes", newest.string(), core_->updates(),
+  spdlog::info("resumed from {} at {} updates, {} episodes", newest.path, core_->updates(),
                global_episodes_.load());
   return absl::OkStatus();
 }

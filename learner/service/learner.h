@@ -17,19 +17,19 @@
 #include "common/exploration_config.h"
 #include "common/episode_window.h"
 #include "common/rate_meter.h"
+#include "learner/service/checkpoint_store.h"
 #include "learner/training/learner_core.h"
 #include "mpdqn/v1/learner_service.pb.h"
 
 namespace mpdqn::learner {
 
 struct LearnerConfig {
+  // core.max_update_backlog is the back-pressure: an episode's acknowledgement waits while
+  // more updates are owed (the actors then slow down to the learner's pace).
   LearnerCoreConfig core;
   EpsilonSchedule epsilon;  // reported to actors with the global episode count
   std::string domain;              // for status
   int64_t publish_every = 50;      // updates between policy versions
-  // Back-pressure: an episode's acknowledgement waits while more than this many updates are
-  // owed (the actors then slow down to the learner's pace). 0 = never wait.
-  int64_t max_update_backlog = 2000;
   std::string checkpoint_dir;      // empty = no checkpoints
   int64_t checkpoint_every = 0;    // updates between periodic checkpoints (0 = off)
   int keep_checkpoints = 3;
@@ -74,7 +74,7 @@ class Learner {
   double epsilon() const { return config_.epsilon.Value(global_episodes()); }
   void FillStatus(v1::LearnerStatusResponse* out);
   void CountError(const std::string& kind);
-  // Writes checkpoint-<updates>.pt atomically (temp file + rename), keeps the newest N.
+  // Writes checkpoint-<updates>.pt through the CheckpointStore (atomic, newest N kept).
   absl::StatusOr<std::string> WriteCheckpoint();
   int64_t updates();
 
@@ -87,6 +87,7 @@ class Learner {
   const LearnerConfig config_;
   const torch::Device device_;
   const absl::Time start_ = absl::Now();
+  CheckpointStore checkpoints_;
 
   absl::Mutex core_mu_;
   std::unique_ptr<LearnerCore> core_ ABSL_GUARDED_BY(core_mu_);

@@ -57,7 +57,7 @@ absl::Status Run() {
   config.epsilon = trainer.exploration.epsilon;
   config.domain = trainer.domain;
   config.publish_every = absl::GetFlag(FLAGS_publish_every);
-  config.max_update_backlog = absl::GetFlag(FLAGS_max_update_backlog);
+  config.core.max_update_backlog = absl::GetFlag(FLAGS_max_update_backlog);
   config.checkpoint_dir = absl::GetFlag(FLAGS_checkpoint_dir);
   config.checkpoint_every = absl::GetFlag(FLAGS_checkpoint_every);
   config.keep_checkpoints = absl::GetFlag(FLAGS_keep_checkpoints);

@@ -1,5 +1,6 @@
 #include "learner/training/learner_core.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/status.h"
@@ -15,7 +16,16 @@ absl::Status LearnerCoreConfig::Validate() const {
   if (initial_memory_threshold < 0) {
     return absl::InvalidArgumentError("initial_memory_threshold must be >= 0");
   }
-  return absl::OkStatus();
+  return rate_limiter().Validate();
+}
+
+RateLimiterConfig LearnerCoreConfig::rate_limiter() const {
+  RateLimiterConfig r;
+  r.updates_per_transition = updates_per_transition;
+  r.min_transitions = std::max<int64_t>({1, agent.batch_size, initial_memory_threshold});
+  r.free_running = free_running;
+  r.max_backlog = max_update_backlog;
+  return r;
 }
 
 absl::Status RateLimitFrom(OptionReader& r, LearnerCoreConfig* c) {
@@ -31,12 +41,16 @@ LearnerCore::LearnerCore(const LearnerCoreConfig& config, torch::Device device)
     : config_(config),
       replay_(config.replay),
       agent_(MakeAgent(config.agent, device, config.seed)),
-      rng_(config.seed ^ 0x9e3779b97f4a7c15ULL) {
+      rng_(config.seed ^ 0x9e3779b97f4a7c15ULL),
+      limiter_(config.rate_limiter()) {
   MPDQN_CHECK_OK(config.Validate());
 }
 
 absl::Status LearnerCore::InsertEpisode(const Episode& episode) {
-  return replay_.InsertEpisode(episode);
+  const int64_t before = replay_.inserted_total();
+  RETURN_IF_ERROR(replay_.InsertEpisode(episode));
+  limiter_.Inserted(replay_.inserted_total() - before);
+  return absl::OkStatus();
 }
 
 absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bool ended) {
@@ -45,29 +59,20 @@ absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bo
         "per-step insertion needs one-step targets (beta = 0): the Monte-Carlo return of a "
         "transition is known only when its episode ends");
   }
-  return replay_.InsertTransition(episode, t, ended);
-}
-
-bool LearnerCore::ready() const {
-  const int64_t start = std::max<int64_t>(config_.agent.batch_size, config_.initial_memory_threshold);
-  return replay_.size() > 0 && transitions_inserted() >= start;
+  const int64_t before = replay_.inserted_total();
+  RETURN_IF_ERROR(replay_.InsertTransition(episode, t, ended));
+  limiter_.Inserted(replay_.inserted_total() - before);
+  return absl::OkStatus();
 }
 
 int64_t LearnerCore::UpdatesOwed() const {
-  if (!ready()) return 0;
-  if (config_.free_running) return 1;
-  // The reference updates once per transition from the threshold on: updates allowed after
-  // t transitions = floor((t − start + 1) · ratio).
-  const int64_t start = std::max<int64_t>(config_.agent.batch_size, config_.initial_memory_threshold);
-  const int64_t allowed = static_cast<int64_t>(
-      std::floor(static_cast<double>(transitions_inserted() - start + 1) *
-                 config_.updates_per_transition));
-  return std::max<int64_t>(0, allowed - (updates() - base_updates_));
+  return replay_.size() > 0 ? limiter_.UpdatesOwed() : 0;
 }
 
 UpdateStats LearnerCore::Update() {
   replay_.Sample(config_.agent.batch_size, rng_, &batch_);
   last_ = agent_->Update(batch_);
+  limiter_.Updated();
   return last_;
 }
 
@@ -82,8 +87,7 @@ int64_t LearnerCore::RunOwedUpdates(int64_t max) {
 }
 
 double LearnerCore::samples_per_insert() const {
-  const int64_t t = transitions_inserted();
-  return t ? static_cast<double>((updates() - base_updates_) * config_.agent.batch_size) / t : 0.0;
+  return limiter_.updates_per_insert() * config_.agent.batch_size;
 }
 
 }  // namespace mpdqn::learner

@@ -1,5 +1,5 @@
-// LearnerCore: replay memory + agent + the samples-per-insert rate limiter. Takes whole
-// episodes, says how many updates are owed, runs them. The single-process trainer and the
+// LearnerCore: replay memory + agent + the samples-per-insert RateLimiter. Takes whole
+// episodes (or transitions), says how many updates are owed, runs them. The single-process trainer and the
 // learner service both drive learning through this one object.
 #pragma once
 
@@ -10,6 +10,7 @@
 #include "common/options.h"
 #include "learner/agents/agent.h"
 #include "learner/replay/replay_memory.h"
+#include "learner/training/rate_limiter.h"
 
 namespace mpdqn::learner {
 
@@ -22,7 +23,11 @@ struct LearnerCoreConfig {
   int64_t initial_memory_threshold = 0;
   // Ignore the rate: update as fast as possible once the threshold is reached.
   bool free_running = false;
+  // Inserts wait (Learner::Submit) while more updates are owed (0 = never).
+  int64_t max_update_backlog = 0;
   uint64_t seed = 0;
+  // The rate limiter these fields describe.
+  RateLimiterConfig rate_limiter() const;
   absl::Status Validate() const;
 };
 
@@ -36,9 +41,11 @@ class LearnerCore {
   absl::Status InsertEpisode(const Episode& episode);
   // The per-step path (one-step targets only): transition t of an episode, as it happens.
   absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
-  // Updates the rate limiter allows now (free-running: 1 whenever the threshold is met).
+  // Updates the rate limiter allows now (free-running: 1 whenever the threshold is met); 0
+  // while the replay is empty.
   int64_t UpdatesOwed() const;
-  bool ready() const;  // threshold met and replay non-empty
+  // False while the rate limiter holds inserts back (more than max_update_backlog owed).
+  bool CanInsert() const { return limiter_.CanInsert(); }
   UpdateStats Update();
   // Runs up to `max` owed updates; returns how many ran.
   int64_t RunOwedUpdates(int64_t max = INT64_MAX);
@@ -53,15 +60,15 @@ class LearnerCore {
   double samples_per_insert() const;
   // After loading a checkpoint: the ratio counts updates from the loaded count on (the replay
   // starts empty again).
-  void RestartRateLimit() { base_updates_ = updates(); }
+  void RestartRateLimit() { limiter_.RestartUpdates(); }
 
  private:
   LearnerCoreConfig config_;
   ReplayMemory replay_;
   std::unique_ptr<Agent> agent_;
   std::mt19937_64 rng_;
+  RateLimiter limiter_;
   Batch batch_;
-  int64_t base_updates_ = 0;
   UpdateStats last_;
 };
 

@@ -14,3 +14,7 @@ add_executable(training_test training_test.cc)
 target_link_libraries(training_test PRIVATE mpdqn::single_process GTest::gtest_main)
 target_compile_definitions(training_test PRIVATE MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(training_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+
+add_executable(learner_parts_test learner_parts_test.cc)
+target_link_libraries(learner_parts_test PRIVATE mpdqn::learner_service GTest::gtest_main)
+gtest_discover_tests(learner_parts_test DISCOVERY_TIMEOUT 120)
