@@ -72,6 +72,7 @@ case $cmd in
     done
     envs=$(IFS=,; echo "${targets[*]}")
     "$build/learner/service/mpdqn-learner" --config="$config" --set="$set" --port=0 \
+      --env_server="${targets[0]}" \
       --port_file="$run_dir/learner.port" --checkpoint_dir="$run_dir/checkpoints" \
       --metrics="$run_dir/learner_metrics.jsonl" >"$run_dir/logs/learner.log" 2>&1 &
     echo $! >"$run_dir/learner.pid"

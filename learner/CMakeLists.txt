@@ -1,6 +1,6 @@
-# learner/: replay memory, agents, LearnerCore, the single-process trainer, the learner service.
+# learner/: replay memory, agents, LearnerCore and the preset reader, the learner service. Never
+# links actor/ or env_server/ code (the single-process trainer lives in tools/train/).
 add_subdirectory(replay)
 add_subdirectory(agents)
 add_subdirectory(training)
-add_subdirectory(single_process)
 add_subdirectory(service)

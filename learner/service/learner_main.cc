@@ -1,12 +1,13 @@
 // mpdqn-learner: the learner process — replay, updates (GPU when asked and present), weight
 // push, status, checkpoints. Actors connect to it (mpdqn-actor).
-//   mpdqn-learner --config deploy/configs/platform_mpdqn.conf --port 50061 \
-//       --checkpoint_dir runs/x/checkpoints [--resume]
+//   mpdqn-learner --config deploy/configs/platform_mpdqn.conf --env_server 127.0.0.1:50051 \
+//       --port 50061 --checkpoint_dir runs/x/checkpoints [--resume]
 #include <fstream>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/config_file.h"
 #include "common/grpc/grpc_util.h"
@@ -14,8 +15,9 @@
 #include "common/nets/runtime.h"
 #include "common/signals.h"
 #include "common/status.h"
+#include "env_server/client/env_client.h"
 #include "learner/service/learner_service.h"
-#include "learner/single_process/trainer.h"
+#include "learner/training/preset.h"
 #include "spdlog/spdlog.h"
 
 ABSL_FLAG(std::string, config, "", "Preset file (deploy/configs/*.conf).");
@@ -26,6 +28,9 @@ ABSL_FLAG(std::string, port_file, "", "Write the bound port here once serving.")
 ABSL_FLAG(std::string, auth_token, "", "Bearer token every call must carry.");
 ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token.");
 ABSL_FLAG(bool, insecure, false, "Allow a non-loopback address without a token.");
+ABSL_FLAG(std::string, env_server, "127.0.0.1:50051",
+          "An env server to read the domain's spec from (GetSpec): it sizes the networks.");
+ABSL_FLAG(double, spec_timeout_s, 60.0, "How long to retry --env_server for the spec.");
 ABSL_FLAG(std::string, device, "auto", "auto, cpu or cuda.");
 ABSL_FLAG(int, threads, 1, "Torch intra-op threads.");
 ABSL_FLAG(std::string, checkpoint_dir, "", "Directory for checkpoints (atomic, newest N kept).");
@@ -42,15 +47,79 @@ ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 namespace mpdqn {
 namespace {
 
+// The domain's spec from an env server, retried (with a line now and then) until `timeout`: the
+// learner and the env servers may start in any order.
+absl::StatusOr<v1::DomainSpec> FetchSpec(const ChannelConfig& channel, const std::string& domain,
+                                         const OptionMap& domain_options, absl::Duration timeout) {
+  v1::GetSpecRequest request;
+  request.set_domain(domain);
+  for (const auto& [k, v] : domain_options) (*request.mutable_options())[k] = v;
+  const absl::Time end = absl::Now() + timeout;
+  absl::Time next_note = absl::Now() + absl::Seconds(5);
+  absl::Status last;
+  while (true) {
+    auto client = EnvClient::Connect(channel, std::min(absl::Seconds(2), timeout));
+    if (client.ok()) {
+      auto spec = (*client)->GetSpec(request);
+      // A refusal (unknown domain, bad option) will not change: report it at once.
+      if (spec.ok() || spec.status().code() != absl::StatusCode::kUnavailable) {
+        if (!spec.ok()) {
+          return absl::Status(spec.status().code(),
+                              absl::StrCat("env server ", channel.target, ": ",
+                                           spec.status().message()));
+        }
+        return spec;
+      }
+      last = spec.status();
+    } else {
+      last = client.status();
+    }
+    if (absl::Now() >= end) {
+      return absl::UnavailableError(absl::StrCat("no domain spec from env server ", channel.target,
+                                                 " (--env_server) within ",
+                                                 absl::FormatDuration(timeout), ": ",
+                                                 last.message()));
+    }
+    if (absl::Now() >= next_note) {
+      spdlog::info("waiting for env server {} (--env_server) for the '{}' spec", channel.target,
+                   domain);
+      next_note = absl::Now() + absl::Seconds(10);
+    }
+    absl::SleepFor(absl::Milliseconds(200));
+  }
+}
+
 absl::Status Run() {
   OptionMap options;
   if (absl::GetFlag(FLAGS_config).empty()) return absl::InvalidArgumentError("--config is required");
   ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
   RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
-  nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
-  ASSIGN_OR_RETURN(learner::TrainerConfig trainer, learner::TrainerConfigFrom(options));
-  torch::manual_seed(trainer.seed);
+  ServerConfig server;
+  server.address = absl::GetFlag(FLAGS_address);
+  server.port = absl::GetFlag(FLAGS_port);
+  server.auth_token = absl::GetFlag(FLAGS_auth_token);
+  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
+    ASSIGN_OR_RETURN(server.auth_token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
+  }
+  server.insecure = absl::GetFlag(FLAGS_insecure);
+  server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  RETURN_IF_ERROR(server.Validate());
   ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
+
+  // The networks are sized from the domain's spec, which an env server gives.
+  std::string domain;
+  OptionMap domain_options;
+  RETURN_IF_ERROR(learner::PresetDomainFrom(options, &domain, &domain_options));
+  if (!(absl::GetFlag(FLAGS_spec_timeout_s) > 0)) {
+    return absl::InvalidArgumentError("--spec_timeout_s must be positive");
+  }
+  ASSIGN_OR_RETURN(v1::DomainSpec spec,
+                   FetchSpec(ChannelConfig{absl::GetFlag(FLAGS_env_server), server.auth_token},
+                             domain, domain_options,
+                             absl::Seconds(absl::GetFlag(FLAGS_spec_timeout_s))));
+  ASSIGN_OR_RETURN(learner::Preset trainer, learner::PresetFrom(options, spec));
+  nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
+  torch::manual_seed(trainer.seed);
 
   learner::LearnerConfig config;
   config.core = trainer.core;
@@ -68,15 +137,6 @@ absl::Status Run() {
     RETURN_IF_ERROR(learner.Resume());
   }
 
-  ServerConfig server;
-  server.address = absl::GetFlag(FLAGS_address);
-  server.port = absl::GetFlag(FLAGS_port);
-  server.auth_token = absl::GetFlag(FLAGS_auth_token);
-  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
-    ASSIGN_OR_RETURN(server.auth_token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
-  }
-  server.insecure = absl::GetFlag(FLAGS_insecure);
-  server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   learner::LearnerServiceImpl service(&learner, server.auth_token);
   ASSIGN_OR_RETURN(StartedServer started, StartServer(server, {&service}));
   learner.Start();

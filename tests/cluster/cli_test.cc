@@ -69,6 +69,10 @@ TEST(Cli, BadValuesAndMissingFilesAreNamed) {
 TEST(Cli, UnreachableTargetsFailFast) {
   // Port 1 on loopback: nothing listens there.
   ExpectOneClearError({MPDQN_CTL_BIN, "status", "--target=127.0.0.1:1"}, "127.0.0.1:1");
+  // The learner's spec source: retried for --spec_timeout_s, then named.
+  ExpectOneClearError({MPDQN_LEARNER_BIN, "--config=" + kConfig, "--env_server=127.0.0.1:1",
+                       "--spec_timeout_s=1"},
+                      "env server 127.0.0.1:1 (--env_server)");
 }
 
 }  // namespace

@@ -56,6 +56,7 @@ class Cluster {
     std::remove((dir_ + "/learner.port").c_str());
     std::vector<std::string> argv = {MPDQN_LEARNER_BIN, "--config=" + kConfig, "--set=" + kSet,
                                      "--port=" + std::to_string(port),
+                                     "--env_server=127.0.0.1:" + std::to_string(env_port_),
                                      "--port_file=" + dir_ + "/learner.port",
                                      "--checkpoint_dir=" + dir_ + "/checkpoints",
                                      "--publish_every=20"};
@@ -252,6 +253,7 @@ TEST(Cluster, RecoversFromActorKillEnvServerRestartAndLearnerResume) {
 // episodes and is accepted or rejected whole.
 TEST(Cluster, ResentEpisodesAreStoredOnce) {
   Cluster c;
+  ASSERT_TRUE(c.StartEnv()) << ReadFileOrEmpty(c.Log("env"));  // the learner reads its spec
   ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
   Episode e;  // a 3-step Platform episode
   e.observation_size = 9;
@@ -310,6 +312,7 @@ TEST(Cluster, ResentEpisodesAreStoredOnce) {
 // episode, counted by kind; the learner keeps serving and its updates run on what it stored.
 TEST(Cluster, LearnerRefusesEpisodesOutsideItsDomainAndKeepsTraining) {
   Cluster c;
+  ASSERT_TRUE(c.StartEnv()) << ReadFileOrEmpty(c.Log("env"));  // the learner reads its spec
   ASSERT_TRUE(c.StartLearner()) << ReadFileOrEmpty(c.Log("learner"));
   auto episode = [](int length) {
     Episode e;

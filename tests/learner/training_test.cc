@@ -10,7 +10,7 @@
 
 #include "common/config_file.h"
 #include "common/nets/runtime.h"
-#include "learner/single_process/trainer.h"
+#include "tools/train/trainer.h"
 
 namespace mpdqn::learner {
 namespace {
@@ -126,6 +126,36 @@ TEST(Trainer, IsDeterministicFromItsSeed) {
     all_equal_c = all_equal_c && torch::equal(a[i], c[i]);
   }
   EXPECT_FALSE(all_equal_c);
+}
+
+// The learner reads its spec from an env server (another process): the preset sizes the
+// networks from it, and a spec outside the networks' bounds is refused, not built.
+TEST(Preset, SizesTheNetworksFromTheSpecAndChecksIt) {
+  v1::DomainSpec spec;
+  spec.set_id("test-v1");
+  spec.set_observation_size(5);
+  spec.set_max_episode_steps(50);
+  for (int k : {2, 1}) {
+    auto* a = spec.add_actions();
+    for (int p = 0; p < k; ++p) a->add_parameters();
+  }
+  OptionMap o = PlatformPreset();
+  o["passthrough_init"] = "zero";  // the Platform passthrough needs Platform's sizes
+  auto preset = PresetFrom(o, spec);
+  ASSERT_TRUE(preset.ok()) << preset.status();
+  EXPECT_EQ(preset->core.agent.networks.state_size, 5);
+  EXPECT_EQ(preset->core.agent.networks.param_sizes, (std::vector<int64_t>{2, 1}));
+  EXPECT_EQ(preset->core.replay.max_episode_length, 50);
+  EXPECT_EQ(preset->domain, "platform");
+  for (auto edit : std::vector<std::function<void(v1::DomainSpec*)>>{
+           [](auto* x) { x->set_max_episode_steps(0); },
+           [](auto* x) { x->set_observation_size(0); },
+           [](auto* x) { x->set_observation_size(1 << 20); },
+           [](auto* x) { x->clear_actions(); }}) {
+    v1::DomainSpec bad = spec;
+    edit(&bad);
+    EXPECT_FALSE(PresetFrom(o, bad).ok()) << bad.ShortDebugString();
+  }
 }
 
 TEST(LearnerCore, RateLimiterFollowsTheUpdateToDataRatio) {

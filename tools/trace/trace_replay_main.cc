@@ -28,7 +28,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "actor/environment.h"
 #include "learner/agents/agent.h"
-#include "learner/single_process/trainer.h"
+#include "tools/train/trainer.h"
 
 ABSL_FLAG(std::string, trace, "", "Reference trace (JSON lines).");
 ABSL_FLAG(std::string, config, "deploy/configs/platform_mpdqn.conf", "Preset of the traced run.");

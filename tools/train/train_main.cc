@@ -1,5 +1,5 @@
 // mpdqn-train: one process, one domain, one agent — the deterministic, seedable path (see
-// learner/single_process/trainer.h). Progress lines on stderr, JSON-lines metrics, a final
+// tools/train/trainer.h). Progress lines on stderr, JSON-lines metrics, a final
 // greedy evaluation (the paper's protocol), checkpoint save/load.
 //   mpdqn-train --config deploy/configs/platform_mpdqn.conf --episodes 3000 --seed 1
 #include <cstdio>
@@ -14,7 +14,7 @@
 #include "common/logging.h"
 #include "common/nets/runtime.h"
 #include "common/status.h"
-#include "learner/single_process/trainer.h"
+#include "tools/train/trainer.h"
 #include "spdlog/spdlog.h"
 
 ABSL_FLAG(std::string, config, "", "Preset file (deploy/configs/*.conf).");

@@ -13,30 +13,15 @@
 #include "actor/exploration.h"
 #include "common/options.h"
 #include "learner/training/learner_core.h"
+#include "learner/training/preset.h"
 
 namespace mpdqn::learner {
 
-struct TrainerConfig {
-  std::string domain = "platform";
-  OptionMap domain_options;  // keys "domain.<option>" of the config file
-  int64_t episodes = 2000;
-  uint64_t seed = 1;
-  int num_envs = 1;
-  int eval_episodes = 1000;  // final greedy evaluation
-  int eval_every = 0;        // episodes between periodic evaluations (0 = none)
-  int periodic_eval_episodes = 100;
-  int eval_envs = 100;
-  // true: each transition enters the replay as it happens and the owed updates run after every
-  // action (the reference's PDQNAgent.step loop; one-step targets only). false: whole episodes
-  // are inserted when they end, then their updates run (needed for mixed n-step targets).
-  // Key `replay_insert` = auto (step when beta = 0, else episode) | step | episode.
-  bool per_step = true;
-  LearnerCoreConfig core;
-  actor::ExplorationConfig exploration;
-};
+// A preset as mpdqn-train runs it.
+using TrainerConfig = Preset;
 
 // Builds the whole config from preset options (see deploy/configs/README.md); the domain is
-// opened once to size the networks. Unknown keys are an error.
+// opened once in process to read the spec that sizes the networks. Unknown keys are an error.
 absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options);
 
 // One finished training episode, in the order episodes are counted.

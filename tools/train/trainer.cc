@@ -1,14 +1,11 @@
-#include "learner/single_process/trainer.h"
-
+#include "tools/train/trainer.h"
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "actor/policy_actor.h"
 #include "common/episode_window.h"
-#include "common/nets/network_options.h"
 #include "common/status.h"
-#include "learner/agents/agent_options.h"
 
 namespace mpdqn::learner {
 namespace {
@@ -25,54 +22,10 @@ v1::OpenSessionRequest OpenRequest(const TrainerConfig& c, int num_envs, uint64_
 }  // namespace
 
 absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options) {
-  OptionReader r(options);
-  TrainerConfig t;
-  ASSIGN_OR_RETURN(t.domain, r.String("domain", t.domain));
-  for (const auto& [key, value] : options) {
-    if (absl::StartsWith(key, "domain.")) {
-      t.domain_options[key.substr(7)] = value;
-      r.String(key, "").IgnoreError();  // mark as used
-    }
-  }
-  ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
-  t.episodes = episodes;
-  ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
-  t.seed = static_cast<uint64_t>(seed);
-  ASSIGN_OR_RETURN(t.num_envs, r.Int("num_envs", 1, 1, 4096));
-  ASSIGN_OR_RETURN(t.eval_episodes, r.Int("eval_episodes", 1000, 0, 1 << 30));
-  ASSIGN_OR_RETURN(t.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
-  ASSIGN_OR_RETURN(t.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
-  ASSIGN_OR_RETURN(t.eval_envs, r.Int("eval_envs", 100, 1, 4096));
-
-  // The domain's spec sizes the networks.
-  ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(t, 1, t.seed)));
-  std::vector<int64_t> param_sizes;
-  for (const auto& a : probe->spec().actions()) param_sizes.push_back(a.parameters_size());
-  ASSIGN_OR_RETURN(nets::NetworkConfig networks,
-                   nets::NetworkConfigFrom(r, probe->spec().observation_size(), param_sizes));
-  t.core.seed = t.seed;
-  ASSIGN_OR_RETURN(t.core.agent, AgentConfigFrom(r, networks));
-  ASSIGN_OR_RETURN(t.core.replay, ReplayConfigFrom(r, t.core.agent));
-  t.core.replay.max_episode_length = probe->spec().max_episode_steps();
-  RETURN_IF_ERROR(RateLimitFrom(r, &t.core));
-  ASSIGN_OR_RETURN(t.exploration, actor::ExplorationConfigFrom(r));
-  ASSIGN_OR_RETURN(std::string insert, r.String("replay_insert", "auto"));
-  if (insert == "auto") {
-    t.per_step = t.core.agent.beta == 0.0;
-  } else if (insert == "step" || insert == "episode") {
-    t.per_step = insert == "step";
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "option 'replay_insert': '", insert, "' is not auto, step or episode"));
-  }
-  if (t.per_step && t.core.agent.beta != 0.0) {
-    return absl::InvalidArgumentError(
-        "replay_insert = step needs one-step targets (beta = 0); mixed n-step targets need "
-        "whole episodes");
-  }
-  RETURN_IF_ERROR(r.CheckAllUsed());
-  RETURN_IF_ERROR(t.core.Validate());
-  return t;
+  TrainerConfig domain_only;
+  RETURN_IF_ERROR(PresetDomainFrom(options, &domain_only.domain, &domain_only.domain_options));
+  ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(domain_only, 1, 1)));
+  return PresetFrom(options, probe->spec());
 }
 
 absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainerConfig& config,
