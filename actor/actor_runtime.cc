@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_format.h"
+#include "actor/collector.h"
 #include "actor/episode_sink.h"
 #include "actor/policy_actor.h"
 #include "actor/policy_watcher.h"
@@ -140,57 +141,42 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     }
     PolicyActor acting(policy, (*env)->opened(), config.exploration,
                        config.seed + static_cast<uint64_t>(summary.sessions));
-    // An evaluation with a fixed number of episodes takes environment i's first m_i episodes
-    // (Σ m_i = max_episodes), so short episodes are not over-counted.
-    std::vector<int64_t> quota(num_envs, -1);
-    if (config.evaluation && max_episodes > 0) {
-      const int64_t left = max_episodes - summary.episodes;
-      for (int i = 0; i < num_envs; ++i) quota[i] = left / num_envs + (i < left % num_envs);
-    }
+    Collector collector(&acting, env->get());
+    // An evaluation with a fixed number of episodes takes each environment's first ones
+    // (short episodes are not over-counted); training takes the first to end.
+    const int64_t left = max_episodes - summary.episodes;
+    EpisodeQuota quota = max_episodes == 0 ? EpisodeQuota::Unlimited()
+                         : config.evaluation ? EpisodeQuota::PerEnvironment(num_envs, left)
+                                             : EpisodeQuota::Total(left);
     v1::StepRequest request;
-    v1::StepResponse response;
-    std::vector<Episode> finished;
-    std::vector<std::pair<int, EpisodeSummary>> summaries;
+    std::vector<FinishedEpisode> finished;
     v1::EpisodeData data;
-    while (!stop && (max_episodes == 0 || summary.episodes < max_episodes)) {
+    while (!stop && !quota.done()) {
       apply_newest();
       acting.Act(config.evaluation ? -1.0 : epsilon, &request);
-      if (absl::Status s = (*env)->Step(request, &response); !s.ok()) {
+      if (absl::Status s = collector.Step(request, &quota, &finished); !s.ok()) {
         summary.dropped += num_envs;
         publish();
-        spdlog::warn("env server {} failed ({}); {} episodes in flight dropped ({} so far)",
+        spdlog::warn("env server {}: {}; {} episodes in flight dropped ({} so far)",
                      server.target, s.ToString(), num_envs, summary.dropped);
         break;
       }
-      finished.clear();
-      summaries.clear();
-      if (absl::Status s = acting.Observe(response, &finished, &summaries); !s.ok()) {
-        summary.dropped += num_envs;
-        publish();
-        spdlog::warn("env server {} sent a malformed step ({}); session dropped", server.target,
-                     s.ToString());
-        break;
-      }
       bool send_failed = false;
-      for (size_t i = 0; i < finished.size(); ++i) {
-        if (max_episodes > 0 && summary.episodes >= max_episodes) break;  // exactly max_episodes
-        int64_t& left = quota[summaries[i].first];
-        if (left == 0) continue;
-        if (left > 0) --left;
-        const EpisodeSummary& ended = summaries[i].second;
+      for (const FinishedEpisode& f : finished) {
+        if (!f.counted) continue;
         data.Clear();
-        EpisodeToProto(finished[i], &data);
-        data.set_goal_scored(ended.goal);
+        EpisodeToProto(f.episode, &data);
+        data.set_goal_scored(f.summary.goal);
         data.set_policy_version(applied_version);
-        sink.Add(data, finished[i].length());
+        sink.Add(data, f.episode.length());
         ++summary.episodes;
-        return_sum += ended.episode_return;
-        goals += ended.goal;
-        figures->steps.Add(finished[i].length());
+        return_sum += f.summary.episode_return;
+        goals += f.summary.goal;
+        figures->steps.Add(f.episode.length());
         publish();
         {
           absl::MutexLock lock(&figures->mu);
-          figures->recent.Add(ended.episode_return, ended.goal, ended.length);
+          figures->recent.Add(f.summary.episode_return, f.summary.goal, f.summary.length);
         }
         if (config.evaluation && summary.episodes % config.eval_round == 0) {
           if (!sink.Send()) {

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "absl/time/clock.h"
-#include "actor/policy_actor.h"
+#include "actor/collector.h"
 #include "common/status.h"
 
 namespace mpdqn::actor {
@@ -37,24 +37,16 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
   if (episodes < 1) return absl::InvalidArgumentError("evaluation needs at least one episode");
   const absl::Time start = absl::Now();
   PolicyActor actor(policy, env->opened(), ExplorationConfig(), /*seed=*/0);
-  const int n = actor.num_envs();
-  std::vector<int> quota(n, episodes / n);
-  for (int i = 0; i < episodes % n; ++i) ++quota[i];
-  int remaining = episodes;
+  Collector collector(&actor, env);
+  EpisodeQuota quota = EpisodeQuota::PerEnvironment(actor.num_envs(), episodes);
   EvaluationTally tally;
   v1::StepRequest request;
-  v1::StepResponse response;
-  std::vector<std::pair<int, EpisodeSummary>> summaries;
-  while (remaining > 0) {
+  std::vector<FinishedEpisode> finished;
+  while (!quota.done()) {
     actor.Act(/*epsilon=*/-1.0, &request);
-    RETURN_IF_ERROR(env->Step(request, &response));
-    summaries.clear();
-    RETURN_IF_ERROR(actor.Observe(response, nullptr, &summaries));
-    for (const auto& [i, s] : summaries) {
-      if (quota[i] == 0) continue;
-      --quota[i];
-      --remaining;
-      tally.Add(s);
+    RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
+    for (const FinishedEpisode& f : finished) {
+      if (f.counted) tally.Add(f.summary);
     }
   }
   EvaluationResult r = tally.Result();

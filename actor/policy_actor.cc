@@ -93,8 +93,8 @@ void PolicyActor::Act(double epsilon, v1::StepRequest* request) {
   request->mutable_params()->Assign(params_.begin(), params_.end());
 }
 
-absl::Status PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode>* finished,
-                                  std::vector<std::pair<int, EpisodeSummary>>* summaries) {
+absl::Status PolicyActor::Observe(const v1::StepResponse& r,
+                                  std::vector<FinishedEpisode>* finished) {
   RETURN_IF_ERROR(CheckResponse(r));
   int done_index = 0;
   for (int i = 0; i < num_envs_; ++i) {
@@ -117,11 +117,9 @@ absl::Status PolicyActor::Observe(const v1::StepResponse& r, std::vector<Episode
     ++done_index;
     e.observations.insert(e.observations.end(), last, last + obs_size_);
     e.terminal = r.terminals(i);
-    if (summaries) {
-      summaries->push_back({i, EpisodeSummary{r.episode_returns(i), r.episode_lengths(i),
-                                              r.goals_scored(i), r.end_reasons(i)}});
-    }
-    if (finished) finished->push_back(std::move(e));
+    finished->push_back({i, std::move(e),
+                         EpisodeSummary{r.episode_returns(i), r.episode_lengths(i),
+                                        r.goals_scored(i), r.end_reasons(i)}});
     explorer_.EpisodeEnded(i);
     StartEpisode(i, next);  // auto-reset: `next` is the new episode's first observation
   }

@@ -22,6 +22,14 @@ struct EpisodeSummary {
   v1::EndReason end_reason = v1::END_REASON_UNSPECIFIED;
 };
 
+// An episode that ended in a vector step, with everything known about it in one record.
+struct FinishedEpisode {
+  int env = 0;  // the environment it ran in
+  Episode episode;
+  EpisodeSummary summary;
+  bool counted = true;  // within the collector's quota (see actor/collector.h)
+};
+
 class PolicyActor {
  public:
   // `policy` is used, not copied (thread-compatibility is the caller's business). The policy's
@@ -36,12 +44,10 @@ class PolicyActor {
   // Fills `request` with one action per environment for the current observations: greedy
   // when epsilon < 0 (no exploration at all), else ε-greedy with parameter noise.
   void Act(double epsilon, v1::StepRequest* request);
-  // Consumes the step's results: appends every transition, moves each finished episode to
-  // `finished` (may be null: evaluation) and its summary to `summaries`. A response whose
-  // shape does not match the session (it comes from another process) is refused with
-  // InvalidArgument before anything is appended.
-  absl::Status Observe(const v1::StepResponse& response, std::vector<Episode>* finished,
-               std::vector<std::pair<int, EpisodeSummary>>* summaries);
+  // Consumes the step's results: appends every transition and appends each episode that ended
+  // to `finished`, in environment order. A response whose shape does not match the session (it
+  // comes from another process) is refused with InvalidArgument before anything is appended.
+  absl::Status Observe(const v1::StepResponse& response, std::vector<FinishedEpisode>* finished);
 
   int num_envs() const { return num_envs_; }
   // Environment `env`'s episode in progress: after Observe, its newest transition is the last

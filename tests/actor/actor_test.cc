@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "actor/collector.h"
 #include "actor/environment.h"
 #include "actor/evaluation.h"
 #include "actor/exploration.h"
@@ -129,25 +130,82 @@ TEST(PolicyActor, AssemblesWholeEpisodesFromVectorSteps) {
   PolicyActor actor(nets::PolicyNetworks(c), env->opened(), ExplorationConfig(), 5);
   v1::StepRequest request;
   v1::StepResponse response;
-  std::vector<Episode> finished;
-  std::vector<std::pair<int, EpisodeSummary>> summaries;
+  std::vector<FinishedEpisode> finished, step_finished;
   for (int step = 0; step < 300; ++step) {
     actor.Act(1.0, &request);
     ASSERT_EQ(request.actions_size(), 4);
     ASSERT_TRUE(env->Step(request, &response).ok());
-    ASSERT_TRUE(actor.Observe(response, &finished, &summaries).ok());
+    step_finished.clear();
+    ASSERT_TRUE(actor.Observe(response, &step_finished).ok());
+    for (size_t i = 1; i < step_finished.size(); ++i) {
+      EXPECT_LT(step_finished[i - 1].env, step_finished[i].env);  // environment order
+    }
+    for (auto& f : step_finished) finished.push_back(std::move(f));
   }
   ASSERT_GE(finished.size(), 8u);
-  ASSERT_EQ(finished.size(), summaries.size());
-  for (size_t i = 0; i < finished.size(); ++i) {
-    const Episode& e = finished[i];
+  for (const FinishedEpisode& f : finished) {
+    const Episode& e = f.episode;
     EXPECT_TRUE(e.Validate().ok()) << e.Validate();
-    EXPECT_EQ(e.length(), summaries[i].second.length);
-    EXPECT_NEAR(e.undiscounted_return(), summaries[i].second.episode_return, 1e-12);
+    EXPECT_GE(f.env, 0);
+    EXPECT_LT(f.env, 4);
+    EXPECT_EQ(e.length(), f.summary.length);
+    EXPECT_NEAR(e.undiscounted_return(), f.summary.episode_return, 1e-12);
     // Every Platform episode starts from the deterministic initial state.
     EXPECT_FLOAT_EQ(e.observations[0], static_cast<float>(-0.96208530805687209));
-    EXPECT_EQ(e.terminal, summaries[i].second.end_reason != v1::END_REASON_TIME_LIMIT);
+    EXPECT_EQ(e.terminal, f.summary.end_reason != v1::END_REASON_TIME_LIMIT);
   }
+}
+
+TEST(EpisodeQuota, TotalTakesTheFirstToEndAndPerEnvironmentSplitsTheBudget) {
+  EpisodeQuota total = EpisodeQuota::Total(3);
+  EXPECT_TRUE(total.Take(2));
+  EXPECT_TRUE(total.Take(2));
+  EXPECT_TRUE(total.Take(0));
+  EXPECT_TRUE(total.done());
+  EXPECT_FALSE(total.Take(1));
+  EXPECT_EQ(total.taken(), 3);
+  // 10 episodes over 4 environments: 3, 3, 2, 2.
+  EpisodeQuota per = EpisodeQuota::PerEnvironment(4, 10);
+  int taken[4] = {0, 0, 0, 0};
+  for (int round = 0; round < 5; ++round) {
+    for (int env = 0; env < 4; ++env) taken[env] += per.Take(env);
+  }
+  EXPECT_EQ(taken[0], 3);
+  EXPECT_EQ(taken[1], 3);
+  EXPECT_EQ(taken[2], 2);
+  EXPECT_EQ(taken[3], 2);
+  EXPECT_TRUE(per.done());
+  EXPECT_FALSE(per.Take(-1));
+  EXPECT_FALSE(EpisodeQuota::PerEnvironment(2, 4).Take(7));  // no such environment
+  EpisodeQuota all = EpisodeQuota::Unlimited();
+  for (int i = 0; i < 1000; ++i) EXPECT_TRUE(all.Take(i % 3));
+  EXPECT_FALSE(all.done());
+}
+
+// The collector steps, observes and marks the quota; a fixed-size evaluation gets exactly its
+// episodes whatever their lengths.
+TEST(Collector, CountsExactlyTheQuota) {
+  v1::OpenSessionRequest open;
+  open.set_domain("platform");
+  open.set_num_envs(3);
+  open.set_seed(8);
+  auto env = LocalEnvironment::Open(open).value();
+  nets::NetworkConfig c{nets::Algorithm::kMpdqn, 9, {1, 1, 1}, {16}, {16}};
+  PolicyActor actor(nets::PolicyNetworks(c), env->opened(), ExplorationConfig(), 5);
+  Collector collector(&actor, env.get());
+  EpisodeQuota quota = EpisodeQuota::PerEnvironment(3, 7);
+  v1::StepRequest request;
+  std::vector<FinishedEpisode> finished;
+  int counted = 0, uncounted = 0, steps = 0;
+  while (!quota.done()) {
+    actor.Act(1.0, &request);
+    ASSERT_TRUE(collector.Step(request, &quota, &finished).ok());
+    ++steps;
+    for (const auto& f : finished) (f.counted ? counted : uncounted)++;
+  }
+  EXPECT_EQ(counted, 7);
+  EXPECT_EQ(quota.taken(), 7);
+  EXPECT_EQ(collector.steps(), 3 * steps);
 }
 
 // Step responses and specs come from other processes: a malformed one is refused with a
@@ -167,26 +225,25 @@ TEST(PolicyActor, RefusesMalformedStepResponsesAndIncompatibleSpecs) {
   PolicyActor actor(policy, env->opened(), ExplorationConfig(), 5);
   v1::StepRequest request;
   v1::StepResponse good, bad;
-  std::vector<Episode> finished;
-  std::vector<std::pair<int, EpisodeSummary>> summaries;
+  std::vector<FinishedEpisode> finished;
   actor.Act(1.0, &request);
   ASSERT_TRUE(env->Step(request, &good).ok());
   bad = good;
   bad.mutable_rewards()->RemoveLast();
-  EXPECT_EQ(actor.Observe(bad, &finished, &summaries).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(actor.Observe(bad, &finished).code(), absl::StatusCode::kInvalidArgument);
   bad = good;
   bad.add_observations(0.0f);
-  EXPECT_FALSE(actor.Observe(bad, &finished, &summaries).ok());
+  EXPECT_FALSE(actor.Observe(bad, &finished).ok());
   bad = good;
   bad.set_terminals(0, true);  // ended, but not listed in done_envs
   bad.clear_done_envs();
   bad.clear_final_observations();
-  EXPECT_FALSE(actor.Observe(bad, &finished, &summaries).ok());
+  EXPECT_FALSE(actor.Observe(bad, &finished).ok());
   bad = good;
   bad.add_done_envs(1);  // listed, but did not end
-  EXPECT_FALSE(actor.Observe(bad, &finished, &summaries).ok());
+  EXPECT_FALSE(actor.Observe(bad, &finished).ok());
   EXPECT_TRUE(finished.empty());
-  EXPECT_TRUE(actor.Observe(good, &finished, &summaries).ok());
+  EXPECT_TRUE(actor.Observe(good, &finished).ok());
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "actor/policy_actor.h"
+#include "actor/collector.h"
 #include "common/episode_window.h"
 #include "common/status.h"
 
@@ -61,10 +61,11 @@ absl::Status Trainer::Train(
                             config_.seed + 17);
   TrainProgress p;
   EpisodeWindow recent;
+  actor::Collector collector(&acting, env_.get());
+  // The budget counts the first episodes to end (if more end in one step than fit).
+  actor::EpisodeQuota quota = actor::EpisodeQuota::Total(config_.episodes);
   v1::StepRequest request;
-  v1::StepResponse response;
-  std::vector<Episode> finished;
-  std::vector<std::pair<int, actor::EpisodeSummary>> summaries;
+  std::vector<actor::FinishedEpisode> finished;
   std::vector<int> finished_of_env(acting.num_envs(), -1);
   const absl::Time start = absl::Now();
   absl::Time last_report = start;
@@ -81,37 +82,33 @@ absl::Status Trainer::Train(
   p.epsilon = config_.exploration.epsilon.Value(0);
   acting.Act(p.epsilon, &request);
   while (p.episodes < config_.episodes) {
-    RETURN_IF_ERROR(env_->Step(request, &response));
+    RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
     p.steps += acting.num_envs();
-    finished.clear();
-    summaries.clear();
-    RETURN_IF_ERROR(acting.Observe(response, &finished, &summaries));
-    // Episodes that ended count towards the budget (the first ones, if more end than fit).
     const int64_t before = p.episodes;
-    const size_t counted =
-        std::min<size_t>(finished.size(), static_cast<size_t>(config_.episodes - before));
     const double played_with = p.epsilon;
-    p.episodes += static_cast<int64_t>(counted);
+    p.episodes = quota.taken();
+    // The counted episodes are the first ones of `finished`.
+    const size_t counted = static_cast<size_t>(p.episodes - before);
     p.epsilon = config_.exploration.epsilon.Value(p.episodes);
     if (p.episodes < config_.episodes) acting.Act(p.epsilon, &request);
     if (config_.per_step) {
       std::fill(finished_of_env.begin(), finished_of_env.end(), -1);
-      for (size_t i = 0; i < finished.size(); ++i) finished_of_env[summaries[i].first] = static_cast<int>(i);
+      for (size_t i = 0; i < finished.size(); ++i) finished_of_env[finished[i].env] = static_cast<int>(i);
       for (int env = 0; env < acting.num_envs(); ++env) {
         const int f = finished_of_env[env];
-        const Episode& e = f >= 0 ? finished[f] : acting.episode_in_progress(env);
+        const Episode& e = f >= 0 ? finished[f].episode : acting.episode_in_progress(env);
         RETURN_IF_ERROR(core_->InsertTransition(e, e.length() - 1, /*ended=*/f >= 0));
         if (on_transition) on_transition(e, e.length() - 1, f >= 0);
         core_->RunOwedUpdates();
       }
     } else {
       for (size_t i = 0; i < counted; ++i) {
-        RETURN_IF_ERROR(core_->InsertEpisode(finished[i]));
+        RETURN_IF_ERROR(core_->InsertEpisode(finished[i].episode));
         core_->RunOwedUpdates();
       }
     }
     for (size_t i = 0; i < counted; ++i) {
-      const actor::EpisodeSummary& s = summaries[i].second;
+      const actor::EpisodeSummary& s = finished[i].summary;
       recent.Add(s.episode_return, s.goal, s.length);
       if (on_episode) {
         on_episode(EpisodeRecord{before + static_cast<int64_t>(i) + 1, s.episode_return, s.length,
