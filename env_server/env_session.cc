@@ -81,20 +81,11 @@ absl::Status EnvSession::Step(const v1::StepRequest& req, v1::StepResponse* out,
     *kind = "not_open";
     return absl::FailedPreconditionError("open the session before stepping");
   }
-  const int n = env_->num_envs(), s = env_->observation_size(), p = env_->spec().parameter_size();
-  if (req.actions_size() != n) {
-    *kind = "wrong_action_count";
-    return absl::InvalidArgumentError(absl::StrCat(
-        "expected ", n, " actions (one per environment), got ", req.actions_size()));
-  }
-  if (req.params_size() != n * p) {
-    *kind = "wrong_parameter_count";
-    return absl::InvalidArgumentError(absl::StrCat("expected ", n * p, " parameters (", n, " × ",
-                                                   p, ", all actions' blocks), got ",
-                                                   req.params_size()));
-  }
-  std::copy(req.actions().begin(), req.actions().end(), actions_.begin());
-  std::copy(req.params().begin(), req.params().end(), params_.begin());
+  const int n = env_->num_envs(), s = env_->observation_size();
+  // VectorEnv::Step checks the request (counts, action indices, parameter values): the one
+  // place a step is validated. The buffers keep their capacity for a well-formed request.
+  actions_.assign(req.actions().begin(), req.actions().end());
+  params_.assign(req.params().begin(), req.params().end());
   RETURN_IF_ERROR(env_->Step(actions_, params_, obs_.data(), final_obs_.data(), results_.data(), kind));
   out->mutable_observations()->Add(obs_.begin(), obs_.end());
   out->mutable_rewards()->Reserve(n);

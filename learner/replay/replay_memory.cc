@@ -43,7 +43,8 @@ Batch Batch::To(const torch::Device& device) const {
   return b;
 }
 
-ReplayMemory::ReplayMemory(const ReplayConfig& config) : config_(config) {
+ReplayMemory::ReplayMemory(const ReplayConfig& config)
+    : config_(config), checker_(config.limits()) {
   MPDQN_CHECK_OK(config.Validate());
   const size_t n = static_cast<size_t>(config.capacity);
   states_.resize(n * config.observation_size);
@@ -64,8 +65,20 @@ int64_t ReplayMemory::bytes() const {
                               actions_.size() * sizeof(int64_t));
 }
 
+absl::StatusOr<CheckedEpisode> EpisodeChecker::Check(const Episode& e, std::string* kind) const {
+  RETURN_IF_ERROR(ValidateEpisode(e, limits_, kind));
+  return CheckedEpisode(&e, this);
+}
+
 absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
-  RETURN_IF_ERROR(ValidateEpisode(e, config_.limits()));
+  ASSIGN_OR_RETURN(CheckedEpisode checked, checker_.Check(e));
+  Insert(checked);
+  return absl::OkStatus();
+}
+
+void ReplayMemory::Insert(const CheckedEpisode& checked) {
+  MPDQN_CHECK(checked.checker_ == &checker_);  // checked against this replay's limits
+  const Episode& e = checked.episode();
   const int64_t t_len = e.length();
   // Monte-Carlo returns of the scaled rewards, backwards in double (as the reference):
   // G_{T-1} = r_{T-1}, G_t = r_t + γ·G_{t+1}; stored as float32.
@@ -78,7 +91,6 @@ absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
     const bool last = t == t_len - 1;
     Store(e, t, last && (e.terminal || config_.truncation_as_terminal), g[t]);
   }
-  return absl::OkStatus();
 }
 
 absl::Status ReplayMemory::InsertTransition(const Episode& e, int64_t t, bool ended) {

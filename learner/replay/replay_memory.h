@@ -11,6 +11,7 @@
 #include <torch/types.h>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "common/episode.h"
 
 namespace mpdqn::learner {
@@ -47,11 +48,46 @@ struct Batch {
   Batch To(const torch::Device& device) const;
 };
 
+class EpisodeChecker;
+
+// An episode an EpisodeChecker accepted (only it makes one): the replay that owns the checker
+// inserts it without checking again. Refers to the episode, which must outlive it.
+class CheckedEpisode {
+ public:
+  const Episode& episode() const { return *episode_; }
+
+ private:
+  friend class EpisodeChecker;
+  friend class ReplayMemory;
+  CheckedEpisode(const Episode* episode, const EpisodeChecker* checker)
+      : episode_(episode), checker_(checker) {}
+  const Episode* episode_;
+  const EpisodeChecker* checker_;
+};
+
+// The one check every stored episode passes: ValidateEpisode against a replay's limits.
+// Immutable, so any thread may use it without the replay's lock.
+class EpisodeChecker {
+ public:
+  explicit EpisodeChecker(const EpisodeLimits& limits) : limits_(limits) {}
+  // InvalidArgument naming the field; `kind` gets the refusal's kind.
+  absl::StatusOr<CheckedEpisode> Check(const Episode& episode, std::string* kind = nullptr) const;
+  const EpisodeLimits& limits() const { return limits_; }
+
+ private:
+  const EpisodeLimits limits_;
+};
+
 class ReplayMemory {
  public:
   explicit ReplayMemory(const ReplayConfig& config);
 
-  // Validates the episode against limits() (InvalidArgument, nothing stored), then appends its transitions, overwriting the oldest when full.
+  // This replay's checker (its limits()).
+  const EpisodeChecker& checker() const { return checker_; }
+  // Appends the transitions of an episode this replay's checker accepted, overwriting the
+  // oldest when full.
+  void Insert(const CheckedEpisode& episode);
+  // checker().Check, then Insert (nothing stored if the check fails).
   absl::Status InsertEpisode(const Episode& episode);
 
   // Appends transition t of `episode` (which may still be in progress) as it happens: the
@@ -83,6 +119,7 @@ class ReplayMemory {
   void Store(const Episode& e, int64_t t, bool terminal, double mc_return);
 
   ReplayConfig config_;
+  EpisodeChecker checker_;
   int64_t size_ = 0, next_ = 0, inserted_ = 0;
   std::vector<float> states_, next_states_, params_, scores_, rewards_, terminals_, returns_;
   std::vector<int64_t> actions_;

@@ -39,6 +39,7 @@ Learner::Learner(const LearnerConfig& config, torch::Device device)
       core_(std::make_unique<LearnerCore>(config.core, device)) {
   MPDQN_CHECK_OK(config.Validate());
   absl::MutexLock lock(&core_mu_);
+  checker_ = &core_->replay().checker();
   Publish();
   RefreshFigures();
 }
@@ -134,16 +135,20 @@ absl::Status Learner::Submit(const std::string& actor_id,
                                                    kMaxEpisodesPerRequest, " episodes, got ",
                                                    data.size()));
   }
+  // Every episode is checked (once, by the replay's own check) before any is stored.
   std::vector<Episode> episodes;
   episodes.reserve(data.size());
-  const EpisodeLimits limits = config_.core.replay.limits();
-  for (int i = 0; i < data.size(); ++i) {
-    episodes.push_back(EpisodeFromProto(data[i]));
+  for (const v1::EpisodeData& d : data) episodes.push_back(EpisodeFromProto(d));
+  std::vector<CheckedEpisode> checked;
+  checked.reserve(episodes.size());
+  for (size_t i = 0; i < episodes.size(); ++i) {
     std::string kind;
-    if (absl::Status s = ValidateEpisode(episodes.back(), limits, &kind); !s.ok()) {
+    auto c = checker_->Check(episodes[i], &kind);
+    if (!c.ok()) {
       CountError(kind);
-      return absl::InvalidArgumentError(absl::StrCat("episode ", i, ": ", s.message()));
+      return absl::InvalidArgumentError(absl::StrCat("episode ", i, ": ", c.status().message()));
     }
+    checked.push_back(*c);
   }
   bool too_many_actors;
   {
@@ -174,8 +179,7 @@ absl::Status Learner::Submit(const std::string& actor_id,
         return absl::OkStatus();  // accepted before; its acknowledgement was lost
       }
     }
-    // Validated above, so every insert succeeds (all or none is stored).
-    for (const Episode& episode : episodes) RETURN_IF_ERROR(core_->InsertEpisode(episode));
+    for (const CheckedEpisode& episode : checked) core_->Insert(episode);  // all or none
     if (stream_id != 0) accepted_sequence_[actor_id] = {stream_id, sequence};
     RefreshFigures();
     int64_t steps = 0;

@@ -91,6 +91,8 @@ class Learner {
 
   absl::Mutex core_mu_;
   std::unique_ptr<LearnerCore> core_ ABSL_GUARDED_BY(core_mu_);
+  // core_'s replay's checker: immutable, used by Submit without core_mu_.
+  const EpisodeChecker* checker_ = nullptr;
   bool stopping_ ABSL_GUARDED_BY(core_mu_) = false;
   std::thread update_thread_;
 

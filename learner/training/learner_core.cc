@@ -47,10 +47,15 @@ LearnerCore::LearnerCore(const LearnerCoreConfig& config, torch::Device device)
 }
 
 absl::Status LearnerCore::InsertEpisode(const Episode& episode) {
-  const int64_t before = replay_.inserted_total();
-  RETURN_IF_ERROR(replay_.InsertEpisode(episode));
-  limiter_.Inserted(replay_.inserted_total() - before);
+  ASSIGN_OR_RETURN(CheckedEpisode checked, replay_.checker().Check(episode));
+  Insert(checked);
   return absl::OkStatus();
+}
+
+void LearnerCore::Insert(const CheckedEpisode& episode) {
+  const int64_t before = replay_.inserted_total();
+  replay_.Insert(episode);
+  limiter_.Inserted(replay_.inserted_total() - before);
 }
 
 absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bool ended) {

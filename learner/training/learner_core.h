@@ -38,7 +38,10 @@ class LearnerCore {
  public:
   LearnerCore(const LearnerCoreConfig& config, torch::Device device);
 
-  absl::Status InsertEpisode(const Episode& episode);
+  absl::Status InsertEpisode(const Episode& episode);  // replay().checker().Check, then Insert
+  // An episode the replay's checker accepted before: the learner checks a whole request first,
+  // then inserts it.
+  void Insert(const CheckedEpisode& episode);
   // The per-step path (one-step targets only): transition t of an episode, as it happens.
   absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
   // Updates the rate limiter allows now (free-running: 1 whenever the threshold is met); 0
