@@ -39,7 +39,7 @@ using domains::hfo::kNumFeatures;
 using domains::hfo::NormalizeAngleRad;
 using domains::hfo::Placement;
 using domains::hfo::ServerState;
-using domains::hfo::Status;
+using domains::hfo::GameStatus;
 
 constexpr double kPosTol = 1e-9, kAngleTol = 1e-9, kStaminaTol = 1e-7, kEffortTol = 1e-12;
 constexpr double kFeatureTol = 2e-7;
@@ -192,7 +192,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
       const std::vector<double> obs = Nums(rec, "obs");
       if (!loaded) {
         domain.server().set_state(ServerStateFromRecord(Obj(rec, "gt")));
-        domain.SyncWorld(obs.at(58) > 0, Status::kInGame);
+        domain.SyncWorld(obs.at(58) > 0, GameStatus::kInGame);
         loaded = true;
       }
       CompareState(where + " start", Obj(rec, "gt"), domain.server().state(), &max, &errors);
@@ -217,7 +217,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
         p.player = {Num(Obj(reset, "agent"), "x"), Num(Obj(reset, "agent"), "y")};
         domain.server().QueuePlacement(p);
       }
-      const Status status = domain.HfoStep(ActionOf(Str(action, "type")), p0, p1);
+      const GameStatus status = domain.HfoStep(ActionOf(Str(action, "type")), p0, p1);
       std::string parse_error;
       const Command want = ParseBodyCommand(Str(rec, "server_cmd"), &parse_error);
       if (!parse_error.empty()) errors.push_back(parse_error);
@@ -228,7 +228,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
       }
       ++commands_checked;
       if (static_cast<int>(status) != static_cast<int>(Num(rec, "status"))) {
-        errors.push_back(absl::StrCat("status: got ", domains::hfo::StatusName(status), " want ",
+        errors.push_back(absl::StrCat("status: got ", domains::hfo::GameStatusName(status), " want ",
                                       Str(rec, "status_name")));
       }
       if (terminal && domain.cycles() != 4) {

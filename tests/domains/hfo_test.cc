@@ -31,7 +31,7 @@ ServerState StillState() {
   return s;
 }
 
-double Len(const Vec2& v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+double Len(const Vector2D& v) { return std::sqrt(v.x * v.x + v.y * v.y); }
 
 TEST(HfoRounding, MatchesThePrintfRoundTripExactly) {
   std::mt19937_64 gen(7);
@@ -147,12 +147,12 @@ TEST(HfoReferee, UntouchedBallEndsTheTrialAtPlacementPlus102) {
   domain.server().Restart();
   const int placed = domain.server().state().time;
   int actions = 0;
-  Status st = Status::kInGame;
-  while (st == Status::kInGame) {
+  GameStatus st = GameStatus::kInGame;
+  while (st == GameStatus::kInGame) {
     st = domain.HfoStep(HfoAction::kNoop, 0, 0);
     ++actions;
   }
-  EXPECT_EQ(st, Status::kOutOfTime);
+  EXPECT_EQ(st, GameStatus::kOutOfTime);
   EXPECT_EQ(domain.hidden_states()[0].time, placed + 102);
   EXPECT_EQ(actions, 102);  // from the placement itself; the HFO API's first action is at R+2
 }
@@ -165,11 +165,11 @@ TEST(HfoReferee, OutOfBoundsIsDeclaredOneCycleLateAndGoalsOnTheLine) {
   s.prev_ball = s.ball_pos;
   s.ball_vel = {0.0, 1.0};
   server.set_state(s);
-  EXPECT_EQ(server.Step(Command()), Status::kInGame);  // ball now at y = 34.5
+  EXPECT_EQ(server.Step(Command()), GameStatus::kInGame);  // ball now at y = 34.5
   EXPECT_GT(server.state().ball_pos.y, 34.0);
-  EXPECT_EQ(server.Step(Command()), Status::kOutOfBounds);
+  EXPECT_EQ(server.Step(Command()), GameStatus::kOutOfBounds);
   const int ended = server.state().time;
-  EXPECT_EQ(server.Step(Command()), Status::kInGame);  // the reset one cycle later
+  EXPECT_EQ(server.Step(Command()), GameStatus::kInGame);  // the reset one cycle later
   EXPECT_EQ(server.state().trial_start, ended + 1);
   EXPECT_EQ(server.state().stamina, 8000.0);
 
@@ -178,12 +178,12 @@ TEST(HfoReferee, OutOfBoundsIsDeclaredOneCycleLateAndGoalsOnTheLine) {
   s.prev_ball = s.ball_pos;
   s.ball_vel = {1.0, 0.0};
   server.set_state(s);
-  EXPECT_EQ(server.Step(Command()), Status::kGoal);
+  EXPECT_EQ(server.Step(Command()), GameStatus::kGoal);
   s.ball_pos = {52.0, 7.3};  // outside the post: over the line, not a goal
   s.prev_ball = s.ball_pos;
   server.set_state(s);
-  EXPECT_EQ(server.Step(Command()), Status::kInGame);
-  EXPECT_EQ(server.Step(Command()), Status::kOutOfBounds);
+  EXPECT_EQ(server.Step(Command()), GameStatus::kInGame);
+  EXPECT_EQ(server.Step(Command()), GameStatus::kOutOfBounds);
 }
 
 // Reward cases computed by hand from spec §6.1 with D = 85.9084 (variant C).
@@ -235,7 +235,7 @@ TEST(HfoNoise, MotionNoiseIsUniformInRadiusAndAngle) {
     s.player_vel = {0.0, 0.0};
     server.set_state(s);
     server.Step(Command());
-    const Vec2& p = server.state().ball_pos;
+    const Vector2D& p = server.state().ball_pos;
     const double nx = p.x - (s.ball_pos.x + 1.0), ny = p.y - (s.ball_pos.y + 0.5);
     const double r = std::sqrt(nx * nx + ny * ny) / (0.05 * Len(s.ball_vel));  // U(0, 1)
     sum_r += r;
@@ -291,7 +291,7 @@ TEST(HfoNoise, KickNoiseStaysWithinItsMaxRandAndFillsIt) {
     server.set_state(s);
     server.Step({Command::kKick, 50.0, 0.0});
     // pos − start = accel + kick noise + motion noise (≤ 0.05 |v|); bound both.
-    const Vec2& p = server.state().ball_pos;
+    const Vector2D& p = server.state().ball_pos;
     const double dx = p.x - s.ball_pos.x - 50 * 0.027, dy = p.y - s.ball_pos.y;
     const double bound = 0.05 + 0.05 * (50 * 0.027 + 0.05);
     const double ratio = std::sqrt(dx * dx + dy * dy) / bound;

@@ -18,10 +18,10 @@ double RoundTo6Digits(double x);
 
 // What the agent knows each cycle under full state (spec §4.0).
 struct WorldModel {
-  Vec2 pos, vel;
+  Vector2D pos, vel;
   double body_deg = 0.0;
   double stamina = 0.0, effort = 1.0;
-  Vec2 ball_pos, ball_vel;
+  Vector2D ball_pos, ball_vel;
   bool collide_ball = false, collide_post = false;
   bool kickable = false;  // the client's rule (spec §4.1)
 };

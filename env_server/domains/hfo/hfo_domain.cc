@@ -109,11 +109,11 @@ void HfoDomain::Seed(uint64_t seed) {
   placement_rng_.SeedByArray({static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
                               0x48464fu /* "HFO" */});
   server_.Start();
-  SyncWorld(false, Status::kInGame);
+  SyncWorld(false, GameStatus::kInGame);
   episode_running_ = false;
 }
 
-void HfoDomain::SyncWorld(bool last_action_success, Status status) {
+void HfoDomain::SyncWorld(bool last_action_success, GameStatus status) {
   world_ = ObserveWorld(server_.state());
   last_success_ = last_action_success;
   status_ = status;
@@ -123,12 +123,12 @@ void HfoDomain::Features(float* features) const {
   ExtractFeatures(world_, last_success_, options_.features, features);
 }
 
-Status HfoDomain::HfoStep(HfoAction action, float p0, float p1) {
+GameStatus HfoDomain::HfoStep(HfoAction action, float p0, float p1) {
   bool success = false;
   last_command_ = TranslateAction(world_, action, p0, p1, &success);
-  const Status status = server_.Step(last_command_);
+  const GameStatus status = server_.Step(last_command_);
   cycles_ = 1;
-  if (status != Status::kInGame && options_.hidden_end_cycles) {
+  if (status != GameStatus::kInGame && options_.hidden_end_cycles) {
     hidden_[0] = server_.state();
     for (int i = 1; i < 4; ++i) {
       server_.Step(Command());  // (turn 0)
@@ -144,11 +144,11 @@ Status HfoDomain::HfoStep(HfoAction action, float p0, float p1) {
 
 void HfoDomain::Reset(double* observation) {
   if (options_.gym_reset) {
-    while (status_ == Status::kInGame) status_ = HfoStep(HfoAction::kNoop, 0, 0);
-    while (status_ != Status::kInGame) status_ = HfoStep(HfoAction::kNoop, 0, 0);
+    while (status_ == GameStatus::kInGame) status_ = HfoStep(HfoAction::kNoop, 0, 0);
+    while (status_ != GameStatus::kInGame) status_ = HfoStep(HfoAction::kNoop, 0, 0);
   } else if (episode_running_ || server_.state().over_time >= 0) {
     server_.Restart();
-    SyncWorld(false, Status::kInGame);
+    SyncWorld(false, GameStatus::kInGame);
   }
   reward_.Reset();
   episode_running_ = true;
@@ -166,7 +166,7 @@ StepOutcome HfoDomain::Step(int action, const float* params, double* observation
     native[i] = options_.scale_actions ? UnscaleParameter(params[i], kParamLow[i], kParamHigh[i])
                                        : params[i];
   }
-  Status status;
+  GameStatus status;
   switch (action) {
     case 0:
       status = HfoStep(HfoAction::kDash, native[0], native[1]);
@@ -185,22 +185,22 @@ StepOutcome HfoDomain::Step(int action, const float* params, double* observation
 
   StepOutcome out;
   out.substeps = cycles_;
-  out.terminal = status != Status::kInGame;
-  out.goal_scored = status == Status::kGoal;
+  out.terminal = status != GameStatus::kInGame;
+  out.goal_scored = status == GameStatus::kGoal;
   switch (status) {
-    case Status::kGoal:
+    case GameStatus::kGoal:
       out.end_reason = EndReason::kGoal;
       break;
-    case Status::kOutOfBounds:
+    case GameStatus::kOutOfBounds:
       out.end_reason = EndReason::kOutOfField;
       break;
-    case Status::kOutOfTime:
+    case GameStatus::kOutOfTime:
       out.end_reason = EndReason::kOutOfTime;
       break;
-    case Status::kCapturedByDefense:
+    case GameStatus::kCapturedByDefense:
       out.end_reason = EndReason::kCaught;
       break;
-    case Status::kInGame:
+    case GameStatus::kInGame:
       break;
   }
   out.reward = reward_.Step(f, server_.state().held, out.goal_scored, out.terminal,

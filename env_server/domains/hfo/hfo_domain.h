@@ -14,7 +14,7 @@
 namespace mpdqn::domains::hfo {
 
 struct HfoOptions {
-  ServerConfig server;
+  SimulatorConfig server;
   FeatureVariant features = FeatureVariant::kC;
   // HFOEnvironment::step's three hidden no-op cycles after a terminal status: the terminal
   // observation (and its reward deltas) come from the next trial (spec §3.4).
@@ -42,11 +42,11 @@ class HfoDomain final : public Domain {
 
   // One HFO API step (act + step) with native parameters; returns the status of the cycle
   // after the action (the hidden cycles, if on, have run when it returns).
-  Status HfoStep(HfoAction action, float p0, float p1);
+  GameStatus HfoStep(HfoAction action, float p0, float p1);
   // Test hooks.
   Server& server() { return server_; }
   // Re-reads the world model after the test has set the server state.
-  void SyncWorld(bool last_action_success, Status status);
+  void SyncWorld(bool last_action_success, GameStatus status);
   const WorldModel& world() const { return world_; }
   void Features(float* features) const;
   // The body command the last HfoStep sent, and the states of its hidden cycles.
@@ -61,7 +61,7 @@ class HfoDomain final : public Domain {
   Server server_;
   WorldModel world_;
   ScoreGoalReward reward_;
-  Status status_ = Status::kInGame;  // gym's self.status
+  GameStatus status_ = GameStatus::kInGame;  // gym's self.status
   bool last_success_ = false;
   bool episode_running_ = false;
   Command last_command_;

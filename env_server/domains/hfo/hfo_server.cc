@@ -31,33 +31,33 @@ constexpr int kOffsets[10][2] = {{-1, -1}, {-1, 1}, {1, 1},  {1, -1},  {0, 2},
                                  {0, -2},  {-2, -2}, {-2, 2}, {2, 2}, {2, -2}};
 
 double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
-double Norm(const Vec2& v) { return std::sqrt(v.x * v.x + v.y * v.y); }
-double Th(const Vec2& v) { return v.x == 0.0 && v.y == 0.0 ? 0.0 : std::atan2(v.y, v.x); }
-Vec2 Polar(double r, double th) { return {r * std::cos(th), r * std::sin(th)}; }
-Vec2 Add(const Vec2& a, const Vec2& b) { return {a.x + b.x, a.y + b.y}; }
-Vec2 Sub(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
-Vec2 Scale(const Vec2& a, double k) { return {a.x * k, a.y * k}; }
-bool Same(const Vec2& a, const Vec2& b) { return a.x == b.x && a.y == b.y; }
-double Dist2(const Vec2& a, const Vec2& b) {
+double Norm(const Vector2D& v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+double Th(const Vector2D& v) { return v.x == 0.0 && v.y == 0.0 ? 0.0 : std::atan2(v.y, v.x); }
+Vector2D Polar(double r, double th) { return {r * std::cos(th), r * std::sin(th)}; }
+Vector2D Add(const Vector2D& a, const Vector2D& b) { return {a.x + b.x, a.y + b.y}; }
+Vector2D Sub(const Vector2D& a, const Vector2D& b) { return {a.x - b.x, a.y - b.y}; }
+Vector2D Scale(const Vector2D& a, double k) { return {a.x * k, a.y * k}; }
+bool Same(const Vector2D& a, const Vector2D& b) { return a.x == b.x && a.y == b.y; }
+double Dist2(const Vector2D& a, const Vector2D& b) {
   const double dx = a.x - b.x, dy = a.y - b.y;
   return dx * dx + dy * dy;
 }
 // PVector::normalize(l): *this *= l / max(r, EPS).
-Vec2 Normalized(const Vec2& v, double l) { return Scale(v, l / std::max(Norm(v), kEps)); }
+Vector2D Normalized(const Vector2D& v, double l) { return Scale(v, l / std::max(Norm(v), kEps)); }
 // PVector::rotate(ang).
-Vec2 Rotate(const Vec2& v, double ang) {
+Vector2D Rotate(const Vector2D& v, double ang) {
   const double c = std::cos(ang), s = std::sin(ang);
   return {v.x * c - v.y * s, v.x * s + v.y * c};
 }
 // Negates the component of `v` along the direction `th` (rotate(-th), x = -x, rotate(th)).
-Vec2 Reflect(const Vec2& v, double th) {
-  Vec2 r = Rotate(v, -th);
+Vector2D Reflect(const Vector2D& v, double th) {
+  Vector2D r = Rotate(v, -th);
   r.x = -r.x;
   return Rotate(r, th);
 }
 
 struct Circle {
-  Vec2 center;
+  Vector2D center;
   double radius = 0.0;
 };
 bool SameCircle(const Circle& a, const Circle& b) {
@@ -65,14 +65,14 @@ bool SameCircle(const Circle& a, const Circle& b) {
 }
 
 // The post circle of the quadrant `pos` lies in (rcssserver nearestPost; 0 counts as negative).
-Circle NearestPost(const Vec2& pos, double size) {
+Circle NearestPost(const Vector2D& pos, double size) {
   const double x = kHalfLength - kGoalPostRadius;
   const double y = kGoalWidth * 0.5 + kGoalPostRadius;
   return {{pos.x > 0 ? x : -x, pos.y > 0 ? y : -y}, kGoalPostRadius + size};
 }
 
 // PVector::between.
-bool Between(const Vec2& p, Vec2 begin, Vec2 end) {
+bool Between(const Vector2D& p, Vector2D begin, Vector2D end) {
   if (begin.x > end.x) std::swap(begin, end);
   if (begin.x <= p.x && p.x <= end.x) {
     return begin.y < end.y ? (begin.y <= p.y && p.y <= end.y) : (begin.y >= p.y && p.y >= end.y);
@@ -81,7 +81,7 @@ bool Between(const Vec2& p, Vec2 begin, Vec2 end) {
 }
 
 // Segment begin→end against a circle centred at the origin (rcssserver object.cpp intersect).
-bool IntersectOrigin(const Vec2& begin, const Vec2& end, double radius, Vec2* inter) {
+bool IntersectOrigin(const Vector2D& begin, const Vector2D& end, double radius, Vector2D* inter) {
   const double dx = end.x - begin.x, dy = end.y - begin.y;
   const double dr = std::sqrt(dx * dx + dy * dy);
   const double d = begin.x * end.y - end.x * begin.y;
@@ -92,7 +92,7 @@ bool IntersectOrigin(const Vec2& begin, const Vec2& end, double radius, Vec2* in
   const double x2 = (d * dy - dx * descrim) / (dr * dr);
   const double y1 = (-d * dx + std::fabs(dy) * descrim) / (dr * dr);
   const double y2 = (-d * dx - std::fabs(dy) * descrim) / (dr * dr);
-  Vec2 first, second;
+  Vector2D first, second;
   if (dy < 0) {
     first = {x2, y1};
     second = {x1, y2};
@@ -117,7 +117,7 @@ bool IntersectOrigin(const Vec2& begin, const Vec2& end, double radius, Vec2* in
   return !(Same(*inter, begin) && !Between(second, begin, end));
 }
 
-bool Intersect(const Vec2& begin, const Vec2& end, const Circle& c, Vec2* inter) {
+bool Intersect(const Vector2D& begin, const Vector2D& end, const Circle& c, Vector2D* inter) {
   if (Same(begin, end)) return false;
   if (Norm(Sub(begin, end)) < Norm(Sub(begin, c.center)) - c.radius) return false;
   if (c.center.x == 0.0 && c.center.y == 0.0) return IntersectOrigin(begin, end, c.radius, inter);
@@ -128,17 +128,17 @@ bool Intersect(const Vec2& begin, const Vec2& end, const Circle& c, Vec2* inter)
 
 }  // namespace
 
-const char* StatusName(Status status) {
+const char* GameStatusName(GameStatus status) {
   switch (status) {
-    case Status::kInGame:
+    case GameStatus::kInGame:
       return "IN_GAME";
-    case Status::kGoal:
+    case GameStatus::kGoal:
       return "GOAL";
-    case Status::kCapturedByDefense:
+    case GameStatus::kCapturedByDefense:
       return "CAPTURED_BY_DEFENSE";
-    case Status::kOutOfBounds:
+    case GameStatus::kOutOfBounds:
       return "OUT_OF_BOUNDS";
-    case Status::kOutOfTime:
+    case GameStatus::kOutOfTime:
       return "OUT_OF_TIME";
   }
   return "UNKNOWN";
@@ -166,7 +166,7 @@ double NormalizeAngleDeg(double a) {
   return a;
 }
 
-Server::Server(const ServerConfig& config, RandomSource* physics, RandomSource* placement)
+Server::Server(const SimulatorConfig& config, RandomSource* physics, RandomSource* placement)
     : config_(config),
       player_rand_(config.noise ? 0.1 : 0.0),
       ball_rand_(config.noise ? 0.05 : 0.0),
@@ -181,7 +181,7 @@ double Server::Draw(RandomSource* rng, double lo, double hi) {
 
 void Server::Start() {
   s_ = ServerState();
-  player_acc_ = ball_acc_ = Vec2();
+  player_acc_ = ball_acc_ = Vector2D();
   Reset();
 }
 
@@ -209,12 +209,12 @@ void Server::Kick(double power, double dir) {
   power = Clamp(power, -100.0, 100.0);
   dir = Clamp(dir, -180.0, 180.0) * kDeg2Rad;
   if (Dist2(s_.player_pos, s_.ball_pos) > std::pow(kKickableArea, 2)) return;  // kick fault
-  const Vec2 rpos = Sub(s_.ball_pos, s_.player_pos);
+  const Vector2D rpos = Sub(s_.ball_pos, s_.player_pos);
   const double dir_diff = std::fabs(NormalizeAngleRad(Th(rpos) - s_.body));
   const double dist_ball = Norm(rpos) - kPlayerSize - kBallSize;
   const double eff_power = power * kKickPowerRate *
                            (1.0 - 0.25 * dir_diff / kPi - 0.25 * dist_ball / kKickableMargin);
-  Vec2 accel = Polar(eff_power, dir + s_.body);
+  Vector2D accel = Polar(eff_power, dir + s_.body);
   const double pos_rate = 0.5 + 0.25 * (dir_diff / kPi + dist_ball / kKickableMargin);
   const double speed_rate = 0.5 + 0.5 * (Norm(s_.ball_vel) / (kBallSpeedMax * kBallDecay));
   const double max_rand = kick_rand_ * (power / 100.0) * (pos_rate + speed_rate);
@@ -223,7 +223,7 @@ void Server::Kick(double power, double dir) {
   ball_acc_ = Add(ball_acc_, accel);
 }
 
-void Server::Move(Vec2* pos, Vec2* vel, Vec2* acc, double size, double decay, double rand,
+void Server::Move(Vector2D* pos, Vector2D* vel, Vector2D* acc, double size, double decay, double rand,
                   double accel_max, double speed_max, bool is_player) {
   if (acc->x != 0.0 || acc->y != 0.0) {
     const double a = Norm(*acc);
@@ -241,7 +241,7 @@ void Server::Move(Vec2* pos, Vec2* vel, Vec2* acc, double size, double decay, do
 
   Circle post = NearestPost(*pos, size);
   while (Norm(Sub(*pos, post.center)) < post.radius) {
-    Vec2 diff = Sub(*pos, post.center);
+    Vector2D diff = Sub(*pos, post.center);
     if (diff.x == 0.0 && diff.y == 0.0) {
       diff = Polar(post.radius, Draw(physics_, -kPi, kPi));
     } else {
@@ -257,17 +257,17 @@ void Server::Move(Vec2* pos, Vec2* vel, Vec2* acc, double size, double decay, do
     if (is_player) s_.collide_post = true;
   }
 
-  Vec2 new_pos = Add(*pos, *vel);
+  Vector2D new_pos = Add(*pos, *vel);
   Circle second_post = NearestPost(new_pos, size);
-  Vec2 inter;
+  Vector2D inter;
   bool second = false;
   while (!Same(*pos, new_pos) &&
          (Intersect(*pos, new_pos, post, &inter) ||
           (!SameCircle(post, second_post) &&
            (second = Intersect(*pos, new_pos, second_post, &inter))))) {
     *pos = inter;
-    Vec2 rem = Sub(new_pos, *pos);
-    const Vec2 to_center = Sub(second ? second_post.center : post.center, *pos);
+    Vector2D rem = Sub(new_pos, *pos);
+    const Vector2D to_center = Sub(second ? second_post.center : post.center, *pos);
     // QUIRK (spec §2.4): the server adds 180 to a radian angle for the 1e-10 nudge.
     *pos = Add(*pos, Polar(kEps, Th(to_center) + 180.0));
     rem = Reflect(rem, Th(to_center));
@@ -280,7 +280,7 @@ void Server::Move(Vec2* pos, Vec2* vel, Vec2* acc, double size, double decay, do
   }
   *pos = new_pos;
   *vel = Scale(*vel, decay);
-  *acc = Vec2();
+  *acc = Vector2D();
 }
 
 void Server::Collisions() {
@@ -289,9 +289,9 @@ void Server::Collisions() {
     if (Dist2(s_.ball_pos, s_.player_pos) >= std::pow(min_dist, 2)) break;
     s_.collide_ball = true;
     // Stadium::calcCollisionPos(ball, player) under play_on.
-    const Vec2 a = s_.ball_pos, b = s_.player_pos;
-    const Vec2 mid = Scale(Add(a, b), 1.0 / 2.0);
-    Vec2 mid2a = Sub(a, mid), mid2b = Sub(b, mid);
+    const Vector2D a = s_.ball_pos, b = s_.player_pos;
+    const Vector2D mid = Scale(Add(a, b), 1.0 / 2.0);
+    Vector2D mid2a = Sub(a, mid), mid2b = Sub(b, mid);
     const double half = min_dist / 2.0 + kEps;
     if (Same(a, b) || (Norm(Sub(a, mid)) < kEps && Norm(Sub(b, mid)) < kEps)) {
       const double a_ang = Draw(physics_, -kPi, kPi);
@@ -301,7 +301,7 @@ void Server::Collisions() {
       mid2a = Normalized(mid2a, half);
       mid2b = Normalized(mid2b, half);
     }
-    Vec2 apos = Add(mid, mid2a), bpos = Add(mid, mid2b);
+    Vector2D apos = Add(mid, mid2a), bpos = Add(mid, mid2b);
     for (int count = 0; Dist2(apos, bpos) < std::pow(min_dist, 2) && count < 10; ++count) {
       mid2a = Normalized(mid2a, Norm(mid2a) * 1.0001);
       mid2b = Normalized(mid2b, Norm(mid2b) * 1.0001);
@@ -344,9 +344,9 @@ void Server::Reset() {
     }
   }
   s_.ball_pos = p.ball;
-  s_.ball_vel = ball_acc_ = Vec2();
+  s_.ball_vel = ball_acc_ = Vector2D();
   s_.player_pos = p.player;
-  s_.player_vel = player_acc_ = Vec2();
+  s_.player_vel = player_acc_ = Vector2D();
   // The body angle is carried over from the previous trial.
   s_.stamina = kStaminaMax;
   s_.effort = 1.0;
@@ -357,7 +357,7 @@ void Server::Reset() {
   s_.trial_start = s_.time;
   s_.prev_ball = s_.ball_pos;
   s_.over_time = -1;
-  s_.status = Status::kInGame;
+  s_.status = GameStatus::kInGame;
 }
 
 void Server::Referee() {
@@ -365,8 +365,8 @@ void Server::Referee() {
     if (s_.time - s_.over_time >= 1) Reset();  // one cycle after the end
     return;
   }
-  const Vec2& now = s_.ball_pos;
-  const Vec2& prev = s_.prev_ball;
+  const Vector2D& now = s_.ball_pos;
+  const Vector2D& prev = s_.prev_ball;
   const double line = kHalfLength + kBallSize;
   auto crossed_goal_line = [&] {
     if (prev.x == now.x) return false;
@@ -380,19 +380,19 @@ void Server::Referee() {
     const double y = gradient * line + offset;
     return std::fabs(y) <= half_mouth;
   };
-  auto in_area = [](const Vec2& b) {
+  auto in_area = [](const Vector2D& b) {
     return b.x >= 0.0 && b.x <= kHalfLength && std::fabs(b.y) <= kPitchWidth * 0.5;
   };
   if (crossed_goal_line()) {
-    s_.status = Status::kGoal;
+    s_.status = GameStatus::kGoal;
     s_.over_time = s_.time;
   } else if (!in_area(prev)) {
-    s_.status = Status::kOutOfBounds;
+    s_.status = GameStatus::kOutOfBounds;
     s_.over_time = s_.time;
   } else if ((config_.untouched_time > 0 && s_.untouched > config_.untouched_time) ||
              (config_.frames_per_trial > 0 &&
               s_.time - s_.trial_start > config_.frames_per_trial)) {
-    s_.status = Status::kOutOfTime;
+    s_.status = GameStatus::kOutOfTime;
     s_.over_time = s_.time;
   } else {
     ++s_.untouched;
@@ -400,7 +400,7 @@ void Server::Referee() {
       s_.untouched = 0;
       s_.held = true;
     }
-    s_.status = Status::kInGame;
+    s_.status = GameStatus::kInGame;
   }
   s_.prev_ball = s_.ball_pos;
 }
@@ -425,7 +425,7 @@ void Server::UpdateStamina() {
   s_.capacity = std::max(0.0, s_.capacity - inc);
 }
 
-Status Server::Step(const Command& command) {
+GameStatus Server::Step(const Command& command) {
   s_.collide_ball = s_.collide_post = false;
   body_pending_ = s_.body;
   switch (command.kind) {

@@ -10,22 +10,22 @@
 
 namespace mpdqn::domains::hfo {
 
-struct Vec2 {
+struct Vector2D {
   double x = 0.0, y = 0.0;
 };
 
 // HFO status codes (LARG/HFO src/common.hpp).
-enum class Status : int {
+enum class GameStatus : int {
   kInGame = 0,
   kGoal = 1,
   kCapturedByDefense = 2,
   kOutOfBounds = 3,
   kOutOfTime = 4,
 };
-const char* StatusName(Status status);
+const char* GameStatusName(GameStatus status);
 
 // The server and referee settings the task is launched with (spec §3.1).
-struct ServerConfig {
+struct SimulatorConfig {
   bool noise = true;           // player_rand 0.1, ball_rand 0.05, kick_rand 0.1 (else all 0)
   int frames_per_trial = 500;  // hfo_max_trial_time
   int untouched_time = 100;    // hfo_max_untouched_time
@@ -46,8 +46,8 @@ struct Command {
 
 struct ServerState {
   int time = 0;
-  Vec2 ball_pos, ball_vel;
-  Vec2 player_pos, player_vel;
+  Vector2D ball_pos, ball_vel;
+  Vector2D player_pos, player_vel;
   double body = 0.0;  // committed body angle, radians
   double stamina = 8000.0, effort = 1.0, recovery = 1.0, capacity = 130600.0;
   // sense_body flags: what the player collided with during the last step.
@@ -57,24 +57,24 @@ struct ServerState {
   int untouched = 0;     // cycles since the player was last within the kickable area
   bool held = false;     // holder is L11 (sticky for the trial) rather than unknown
   int over_time = -1;    // time the current trial ended, -1 while it runs
-  Vec2 prev_ball;        // ball position at the previous referee run
-  Status status = Status::kInGame;  // the referee's message of this cycle
+  Vector2D prev_ball;        // ball position at the previous referee run
+  GameStatus status = GameStatus::kInGame;  // the referee's message of this cycle
 };
 
 struct Placement {
-  Vec2 ball, player;
+  Vector2D ball, player;
 };
 
 class Server {
  public:
   // Physics noise and placements draw from two generators (spec §2.7); neither is owned.
-  Server(const ServerConfig& config, RandomSource* physics, RandomSource* placement);
+  Server(const SimulatorConfig& config, RandomSource* physics, RandomSource* placement);
 
-  const ServerConfig& config() const { return config_; }
+  const SimulatorConfig& config() const { return config_; }
   // Time 0 with a fresh placement (the trial the first gym reset burns, spec §3.4).
   void Start();
   // One cycle: apply `command` to the current state, move, collide, referee, stamina.
-  Status Step(const Command& command);
+  GameStatus Step(const Command& command);
   // A fresh placement now, ending the running trial (the clean reset; not a server action).
   void Restart() { Reset(); }
 
@@ -94,7 +94,7 @@ class Server {
   void Turn(double moment);
   void Kick(double power, double dir);
   // MPObject::_inc for the ball (is_player false) or the player.
-  void Move(Vec2* pos, Vec2* vel, Vec2* acc, double size, double decay, double rand,
+  void Move(Vector2D* pos, Vector2D* vel, Vector2D* acc, double size, double decay, double rand,
             double accel_max, double speed_max, bool is_player);
   void Collisions();
   void Referee();
@@ -103,12 +103,12 @@ class Server {
   // Boost-style uniform: a zero-width interval returns its midpoint without drawing.
   double Draw(RandomSource* rng, double lo, double hi);
 
-  ServerConfig config_;
+  SimulatorConfig config_;
   double player_rand_, ball_rand_, kick_rand_;
   RandomSource* physics_;
   RandomSource* placement_;
   ServerState s_;
-  Vec2 player_acc_, ball_acc_;
+  Vector2D player_acc_, ball_acc_;
   double body_pending_ = 0.0;
   std::deque<Placement> queued_;
 };
