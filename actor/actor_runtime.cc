@@ -14,6 +14,7 @@
 #include "common/wire/episode_wire.h"
 #include "common/wire/policy_wire.h"
 #include "spdlog/spdlog.h"
+#include "common/seeds.h"
 
 namespace mpdqn::actor {
 
@@ -117,7 +118,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     v1::OpenSessionRequest open;
     open.set_domain(config.domain);
     open.set_num_envs(num_envs);
-    open.set_seed(config.seed + static_cast<uint64_t>(summary.sessions) * kSessionSeedStride);
+    open.set_seed(seeds::ActorSession(config.seed, summary.sessions));
     for (const auto& [k, v] : config.domain_options) (*open.mutable_options())[k] = v;
     ++summary.sessions;
     auto env = RemoteEnvironment::Open(server, open, config.env_connect_timeout);
@@ -139,8 +140,9 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
       backoff.Wait();
       continue;
     }
+    // summary.sessions already counts this session: session n = sessions - 1.
     PolicyActor acting(policy, (*env)->opened(), config.exploration,
-                       config.seed + static_cast<uint64_t>(summary.sessions));
+                       seeds::ActorExploration(config.seed, summary.sessions - 1));
     Collector collector(&acting, env->get());
     // An evaluation with a fixed number of episodes takes each environment's first ones
     // (short episodes are not over-counted); training takes the first to end.

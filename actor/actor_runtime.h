@@ -30,7 +30,7 @@ struct ActorConfig {
   ChannelConfig learner;                 // target, token, TLS
   std::vector<ChannelConfig> env_servers;  // tried round-robin
   int num_envs = 8;
-  // Environment i of session n gets seed + n · kSessionSeedStride + i; exploration seed + n + 1.
+  // Environments and exploration of each session are seeded from it (common/seeds.h).
   uint64_t seed = 1;
   std::string actor_id;    // required
   bool evaluation = false;  // greedy, no exploration; episodes only scored by the learner
@@ -45,8 +45,6 @@ struct ActorConfig {
   BackoffConfig backoff;
   absl::Status Validate() const;
 };
-// A reconnected session gets fresh seeds, never a replay of the previous trajectories.
-inline constexpr uint64_t kSessionSeedStride = 100003;
 
 // Figures the actor keeps while it runs; ActorStatusService reports them.
 class ActorFigures {

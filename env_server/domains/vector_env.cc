@@ -3,6 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/status.h"
 #include "env_server/domains/registry.h"
+#include "common/seeds.h"
 
 namespace mpdqn::domains {
 
@@ -20,7 +21,7 @@ absl::StatusOr<std::unique_ptr<VectorEnv>> VectorEnv::Create(const VectorEnvConf
   for (int i = 0; i < config.num_envs; ++i) {
     ASSIGN_OR_RETURN(std::unique_ptr<Domain> d,
                      DomainRegistry::Global().Create(config.domain, config.options));
-    d->Seed(config.seed + static_cast<uint64_t>(i));
+    d->Seed(seeds::VectorEnvSeed(config.seed, i));
     v->envs_.push_back(std::move(d));
   }
   v->auto_reset_ = config.auto_reset;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/status.h"
+#include "common/seeds.h"
 
 namespace mpdqn::learner {
 
@@ -41,7 +42,7 @@ LearnerCore::LearnerCore(const LearnerCoreConfig& config, torch::Device device)
     : config_(config),
       replay_(config.replay),
       agent_(MakeAgent(config.agent, device, config.seed)),
-      rng_(config.seed ^ 0x9e3779b97f4a7c15ULL),
+      rng_(seeds::ReplaySampling(config.seed)),
       limiter_(config.rate_limiter()) {
   MPDQN_CHECK_OK(config.Validate());
 }

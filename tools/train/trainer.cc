@@ -6,6 +6,7 @@
 #include "actor/collector.h"
 #include "common/episode_window.h"
 #include "common/status.h"
+#include "common/seeds.h"
 
 namespace mpdqn::learner {
 namespace {
@@ -47,7 +48,7 @@ absl::StatusOr<actor::EvaluationResult> Trainer::Evaluate(int episodes) {
   // Evaluation environments never share the training environments' seeds.
   ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(OpenRequest(
                                  config_, std::min(episodes, config_.eval_envs),
-                                 config_.seed + 1000003)));
+                                 seeds::TrainerEvaluation(config_.seed))));
   return actor::EvaluateGreedy(core_->agent().online(), env.get(), episodes);
 }
 
@@ -58,7 +59,7 @@ absl::Status Trainer::Train(
     const std::function<void(const Episode&, int64_t, bool)>& on_transition) {
   // In one process the actor acts with the learner's online networks themselves.
   actor::PolicyActor acting(core_->agent().online(), env_->opened(), config_.exploration,
-                            config_.seed + 17);
+                            seeds::TrainerExploration(config_.seed));
   TrainProgress p;
   EpisodeWindow recent;
   actor::Collector collector(&acting, env_.get());
