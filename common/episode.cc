@@ -104,7 +104,7 @@ absl::Status ValidateEpisode(const Episode& e, const EpisodeLimits& limits, std:
   }
   // Also refuses NaN and Inf.
   const double cap = kMaxEpisodeValueMagnitude;
-  for (absl::Status s : {CheckValues("observations", e.observations, cap),
+  for (const absl::Status& s : {CheckValues("observations", e.observations, cap),
                          CheckValues("params", e.params, cap), CheckValues("scores", e.scores, cap),
                          CheckValues("rewards", e.rewards, cap)}) {
     if (!s.ok()) return refuse("episode_value", s);

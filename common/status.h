@@ -22,10 +22,13 @@
 // ASSIGN_OR_RETURN(auto x, MakeX()); returns the error status if MakeX() failed.
 #define ASSIGN_OR_RETURN(lhs, rexpr) \
   MPDQN_ASSIGN_OR_RETURN_IMPL(MPDQN_CONCAT(mpdqn_statusor_, __LINE__), lhs, rexpr)
+// `statusor` is a name and `lhs` a declaration: neither can be parenthesised.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define MPDQN_ASSIGN_OR_RETURN_IMPL(statusor, lhs, rexpr) \
   auto statusor = (rexpr);                                \
   if (!statusor.ok()) return statusor.status();           \
   lhs = std::move(statusor).value()
+// NOLINTEND(bugprone-macro-parentheses)
 
 namespace mpdqn::internal {
 [[noreturn]] inline void CheckFailed(const char* file, int line, const char* what,

@@ -37,9 +37,9 @@ const char* EndReasonName(EndReason reason) {
 
 absl::Status ValidateAction(const DomainSpec& spec, int action, const float* params,
                             int num_params, std::string* error_kind) {
-  auto fail = [&](const char* kind, std::string message) {
+  auto fail = [&](const char* kind, const std::string& message) {
     if (error_kind) *error_kind = kind;
-    return absl::InvalidArgumentError(std::move(message));
+    return absl::InvalidArgumentError(message);
   };
   if (action < 0 || action >= spec.num_actions()) {
     return fail("action_out_of_range", absl::StrCat("action index ", action, " is outside [0, ",
