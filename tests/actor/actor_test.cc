@@ -120,14 +120,22 @@ TEST(Explorer, PaddpgExploresActionScores) {
   EXPECT_EQ(a, std::max_element(scores, scores + 3) - scores);
 }
 
-TEST(PolicyActor, AssemblesWholeEpisodesFromVectorSteps) {
+std::unique_ptr<LocalEnvironment> OpenPlatform(int num_envs, uint64_t seed) {
   v1::OpenSessionRequest open;
   open.set_domain("platform");
-  open.set_num_envs(4);
-  open.set_seed(3);
-  auto env = LocalEnvironment::Open(open).value();
-  nets::NetworkConfig c{nets::Algorithm::kMpdqn, 9, {1, 1, 1}, {16}, {16}};
-  PolicyActor actor(nets::PolicyNetworks(c), env->opened(), ExplorationConfig(), 5);
+  open.set_num_envs(num_envs);
+  open.set_seed(seed);
+  return LocalEnvironment::Open(open).value();
+}
+
+nets::NetworkConfig SmallPlatformNetworks() {
+  return nets::NetworkConfig{nets::Algorithm::kMpdqn, 9, {1, 1, 1}, {16}, {16}};
+}
+
+TEST(PolicyActor, AssemblesWholeEpisodesFromVectorSteps) {
+  auto env = OpenPlatform(4, 3);
+  PolicyActor actor(nets::PolicyNetworks(SmallPlatformNetworks()), env->opened(),
+                    ExplorationConfig(), 5);
   v1::StepRequest request;
   v1::StepResponse response;
   std::vector<FinishedEpisode> finished, step_finished;
@@ -185,13 +193,9 @@ TEST(EpisodeQuota, TotalTakesTheFirstToEndAndPerEnvironmentSplitsTheBudget) {
 // The collector steps, observes and marks the quota; a fixed-size evaluation gets exactly its
 // episodes whatever their lengths.
 TEST(Collector, CountsExactlyTheQuota) {
-  v1::OpenSessionRequest open;
-  open.set_domain("platform");
-  open.set_num_envs(3);
-  open.set_seed(8);
-  auto env = LocalEnvironment::Open(open).value();
-  nets::NetworkConfig c{nets::Algorithm::kMpdqn, 9, {1, 1, 1}, {16}, {16}};
-  PolicyActor actor(nets::PolicyNetworks(c), env->opened(), ExplorationConfig(), 5);
+  auto env = OpenPlatform(3, 8);
+  PolicyActor actor(nets::PolicyNetworks(SmallPlatformNetworks()), env->opened(),
+                    ExplorationConfig(), 5);
   Collector collector(&actor, env.get());
   EpisodeQuota quota = EpisodeQuota::PerEnvironment(3, 7);
   v1::StepRequest request;
