@@ -16,6 +16,7 @@
 #include "actor/actor_runtime.h"
 #include "common/config_file.h"
 #include "common/grpc/grpc_util.h"
+#include "common/grpc/security_flags.h"
 #include "common/logging.h"
 #include "common/nets/runtime.h"
 #include "common/signals.h"
@@ -30,8 +31,6 @@ ABSL_FLAG(int, num_envs, 8, "Environments in this actor's session.");
 ABSL_FLAG(uint64_t, seed, 1, "Seed of the environments (env i: seed + i) and of exploration.");
 ABSL_FLAG(std::string, actor_id, "", "Name in the learner's status (default: host:pid).");
 ABSL_FLAG(bool, eval, false, "Evaluation actor: greedy, no exploration, episodes only scored.");
-ABSL_FLAG(std::string, auth_token, "", "Bearer token for the learner and env servers.");
-ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token.");
 ABSL_FLAG(int, eval_round, 100, "Evaluation actor: episodes per round (then --eval_pause_s).");
 ABSL_FLAG(double, eval_pause_s, 5.0, "Evaluation actor: pause between rounds (spares the CPU).");
 ABSL_FLAG(int64_t, max_episodes, 0, "Stop after this many episodes (0 = run until signalled).");
@@ -62,17 +61,14 @@ absl::StatusOr<actor::ActorConfig> ConfigFromFlags() {
   for (const auto& [k, v] : options) {
     if (absl::StartsWith(k, "domain.")) c.domain_options.emplace_back(k.substr(7), v);
   }
-  std::string token = absl::GetFlag(FLAGS_auth_token);
-  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
-    ASSIGN_OR_RETURN(token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
-  }
   c.evaluation = absl::GetFlag(FLAGS_eval);
   c.actor_id = absl::GetFlag(FLAGS_actor_id);
   if (c.actor_id.empty()) c.actor_id = (c.evaluation ? "eval-" : "actor-") + std::to_string(getpid());
-  c.learner = ChannelConfig{absl::GetFlag(FLAGS_learner), token};
+  ASSIGN_OR_RETURN(c.learner, ChannelFromFlags(absl::GetFlag(FLAGS_learner)));
   for (absl::string_view target :
        absl::StrSplit(absl::GetFlag(FLAGS_env_servers), ',', absl::SkipWhitespace())) {
-    c.env_servers.push_back(ChannelConfig{std::string(target), token});
+    ASSIGN_OR_RETURN(ChannelConfig env, ChannelFromFlags(std::string(target)));
+    c.env_servers.push_back(std::move(env));
   }
   if (c.env_servers.empty()) return absl::InvalidArgumentError("--env_servers is empty");
   c.num_envs = absl::GetFlag(FLAGS_num_envs);
@@ -97,7 +93,7 @@ absl::Status Run() {
   if (absl::GetFlag(FLAGS_status_port) >= 0) {
     ServerConfig sc;
     sc.port = absl::GetFlag(FLAGS_status_port);
-    sc.auth_token = config.learner.auth_token;
+    RETURN_IF_ERROR(ServerSecurityFromFlags(&sc));
     ASSIGN_OR_RETURN(StartedServer started, StartServer(sc, {&status_service}));
     status_server = std::move(started.server);
     WritePortFile(absl::GetFlag(FLAGS_status_port_file), started.port);

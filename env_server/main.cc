@@ -4,6 +4,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "common/grpc/grpc_util.h"
+#include "common/grpc/security_flags.h"
 #include "common/logging.h"
 #include "common/signals.h"
 #include "env_server/domains/registry.h"
@@ -16,11 +17,7 @@ ABSL_FLAG(int, port, 50051, "Port to listen on; 0 picks a free port (see --port_
 ABSL_FLAG(std::string, port_file, "", "If set, write the bound port to this file once serving.");
 ABSL_FLAG(int, max_envs_per_session, 1024, "Most environments one session may open.");
 ABSL_FLAG(int, max_sessions, 256, "Most concurrent sessions.");
-ABSL_FLAG(std::string, auth_token, "", "Bearer token every call must carry.");
-ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token.");
 ABSL_FLAG(bool, insecure, false, "Allow a non-loopback address without a token.");
-ABSL_FLAG(std::string, tls_cert, "", "PEM certificate file (enables TLS with --tls_key).");
-ABSL_FLAG(std::string, tls_key, "", "PEM private key file.");
 ABSL_FLAG(int, max_message_bytes, 16 << 20, "Largest accepted message.");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
@@ -42,16 +39,9 @@ int main(int argc, char** argv) {
   mpdqn::ServerConfig server;
   server.address = absl::GetFlag(FLAGS_address);
   server.port = absl::GetFlag(FLAGS_port);
-  server.auth_token = absl::GetFlag(FLAGS_auth_token);
-  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
-    auto token = mpdqn::ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file));
-    if (!token.ok()) return Fail(token.status());
-    server.auth_token = *token;
-  }
   server.insecure = absl::GetFlag(FLAGS_insecure);
-  server.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
-  server.tls_key_file = absl::GetFlag(FLAGS_tls_key);
   server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  if (auto s = mpdqn::ServerSecurityFromFlags(&server); !s.ok()) return Fail(s);
 
   mpdqn::EnvServiceConfig config;
   config.limits.max_envs_per_session = absl::GetFlag(FLAGS_max_envs_per_session);
@@ -63,10 +53,13 @@ int main(int argc, char** argv) {
   auto started = mpdqn::StartServer(server, {&service});
   if (!started.ok()) return Fail(started.status());
   const std::string where = server.address + ":" + std::to_string(started->port);
-  spdlog::info("mpdqn-env-server listening on {} (domains: {}; max {} envs/session{})", where,
+  spdlog::info("mpdqn-env-server listening on {} (domains: {}; max {} envs/session{}{})", where,
                absl::StrJoin(mpdqn::domains::DomainRegistry::Global().ids(), ", "),
                config.limits.max_envs_per_session,
-               server.auth_token.empty() ? "" : "; token required");
+               server.auth_token.empty() ? "" : "; token required",
+               server.tls_cert_file.empty()          ? ""
+               : server.tls_client_ca_file.empty()   ? "; TLS"
+                                                     : "; mutual TLS");
   mpdqn::WritePortFile(absl::GetFlag(FLAGS_port_file), started->port);
   const int sig = mpdqn::WaitForTerminationSignal();
   spdlog::info("signal {}: shutting down", sig);

@@ -15,6 +15,7 @@ packages=(
   libtorch-dev libabsl-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   libblas-dev           # BLAS headers and link library for the dense kernels
   libopenblas0-pthread  # optimised BLAS for LibTorch and the kernels (replaces the reference BLAS)
+  openssl               # deploy/make_certs.sh and the TLS tests
 )
 
 if [[ ${MPDQN_TORCH_PREFIX:-} == pip ]]; then

@@ -3,3 +3,9 @@ add_library(mpdqn_grpc_util STATIC grpc_util.cc)
 add_library(mpdqn::grpc_util ALIAS mpdqn_grpc_util)
 target_link_libraries(mpdqn_grpc_util PUBLIC mpdqn::common gRPC::grpc++ gRPC::grpc++_reflection
                       absl::time)
+
+# mpdqn::security_flags — the --auth_token[_file] and --tls_* flags, shared by every binary that
+# serves or connects.
+add_library(mpdqn_security_flags STATIC security_flags.cc)
+add_library(mpdqn::security_flags ALIAS mpdqn_security_flags)
+target_link_libraries(mpdqn_security_flags PUBLIC mpdqn::grpc_util PRIVATE absl::flags)

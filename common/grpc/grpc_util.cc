@@ -41,6 +41,10 @@ absl::Status ServerConfig::Validate() const {
   if (tls_cert_file.empty() != tls_key_file.empty()) {
     return absl::InvalidArgumentError("TLS needs both a certificate and a key file");
   }
+  if (!tls_client_ca_file.empty() && tls_cert_file.empty()) {
+    return absl::InvalidArgumentError(
+        "a client CA (--tls_client_ca) needs TLS (--tls_cert and --tls_key)");
+  }
   if (max_message_bytes < 1024) return absl::InvalidArgumentError("max_message_bytes too small");
   return absl::OkStatus();
 }
@@ -73,7 +77,13 @@ absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
   if (!config.tls_cert_file.empty()) {
     ASSIGN_OR_RETURN(std::string cert, ReadFile(config.tls_cert_file));
     ASSIGN_OR_RETURN(std::string key, ReadFile(config.tls_key_file));
-    grpc::SslServerCredentialsOptions opts;
+    grpc::SslServerCredentialsOptions opts(
+        config.tls_client_ca_file.empty()
+            ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
+            : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+    if (!config.tls_client_ca_file.empty()) {
+      ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_client_ca_file));
+    }
     opts.pem_key_cert_pairs.push_back({key, cert});
     creds = grpc::SslServerCredentials(opts);
   } else {
@@ -130,10 +140,20 @@ grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config) {
   if (config.target.empty()) return absl::InvalidArgumentError("empty target address");
   std::shared_ptr<grpc::ChannelCredentials> creds;
+  if (config.tls_cert_file.empty() != config.tls_key_file.empty()) {
+    return absl::InvalidArgumentError("a client certificate needs both --tls_cert and --tls_key");
+  }
+  if (!config.tls_cert_file.empty() && config.tls_ca_file.empty()) {
+    return absl::InvalidArgumentError(
+        "a client certificate (--tls_cert) needs TLS to the server (--tls_ca)");
+  }
   if (!config.tls_ca_file.empty()) {
-    ASSIGN_OR_RETURN(std::string ca, ReadFile(config.tls_ca_file));
     grpc::SslCredentialsOptions opts;
-    opts.pem_root_certs = ca;
+    ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_ca_file));
+    if (!config.tls_cert_file.empty()) {
+      ASSIGN_OR_RETURN(opts.pem_cert_chain, ReadFile(config.tls_cert_file));
+      ASSIGN_OR_RETURN(opts.pem_private_key, ReadFile(config.tls_key_file));
+    }
     creds = grpc::SslCredentials(opts);
   } else {
     creds = grpc::InsecureChannelCredentials();

@@ -28,10 +28,13 @@ struct ServerConfig {
   std::string auth_token;             // when set, every call needs "authorization: Bearer <t>"
   bool insecure = false;              // allow a non-loopback address without a token
   std::string tls_cert_file, tls_key_file;  // PEM files; both or neither
+  // With TLS: require every client to present a certificate signed by this CA (mutual TLS).
+  std::string tls_client_ca_file;
   int max_message_bytes = 16 << 20;
   absl::Duration keepalive_time = absl::Seconds(20);
   absl::Duration keepalive_timeout = absl::Seconds(10);
-  // Refuses non-loopback binds without a token or `insecure`, and half-given TLS.
+  // Refuses non-loopback binds without a token or `insecure`, half-given TLS, and a client CA
+  // without TLS.
   absl::Status Validate() const;
 };
 
@@ -58,12 +61,17 @@ grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string
 struct ChannelConfig {
   std::string target;      // host:port
   std::string auth_token;  // sent as a bearer token when set
-  std::string tls_ca_file; // PEM root certificate: use TLS when set
+  std::string tls_ca_file; // PEM root certificate: use TLS when set (the server's name or IP
+                           // must be in its certificate's SAN)
+  std::string tls_cert_file, tls_key_file;  // this client's certificate (mutual TLS), both or
+                                            // neither, with tls_ca_file
   int max_message_bytes = 16 << 20;
   absl::Duration keepalive_time = absl::Seconds(20);
   absl::Duration keepalive_timeout = absl::Seconds(10);
 };
 
+// InvalidArgument for a half-given client certificate or one without tls_ca_file; NotFound for an
+// unreadable PEM file.
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config);
 
 // Adds the bearer token (if any) and, when `deadline` is finite, a deadline from now.

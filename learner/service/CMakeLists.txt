@@ -6,5 +6,5 @@ target_link_libraries(mpdqn_learner_service PUBLIC mpdqn::training mpdqn::wire m
                       PRIVATE mpdqn::policy_wire)
 
 add_executable(mpdqn-learner learner_main.cc)
-target_link_libraries(mpdqn-learner PRIVATE mpdqn::learner_service mpdqn::env_client
+target_link_libraries(mpdqn-learner PRIVATE mpdqn::learner_service mpdqn::env_client mpdqn::security_flags
                       absl::flags absl::flags_parse)

@@ -11,6 +11,7 @@
 #include "absl/strings/str_format.h"
 #include "common/config_file.h"
 #include "common/grpc/grpc_util.h"
+#include "common/grpc/security_flags.h"
 #include "common/logging.h"
 #include "common/nets/runtime.h"
 #include "common/signals.h"
@@ -25,8 +26,6 @@ ABSL_FLAG(std::string, set, "", "Overrides, 'key=value,key=value'.");
 ABSL_FLAG(std::string, address, "127.0.0.1", "Listen address (loopback by default).");
 ABSL_FLAG(int, port, 50061, "Port; 0 picks a free one (see --port_file).");
 ABSL_FLAG(std::string, port_file, "", "Write the bound port here once serving.");
-ABSL_FLAG(std::string, auth_token, "", "Bearer token every call must carry.");
-ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token.");
 ABSL_FLAG(bool, insecure, false, "Allow a non-loopback address without a token.");
 ABSL_FLAG(std::string, env_server, "127.0.0.1:50051",
           "An env server to read the domain's spec from (GetSpec): it sizes the networks.");
@@ -97,13 +96,10 @@ absl::Status Run() {
   ServerConfig server;
   server.address = absl::GetFlag(FLAGS_address);
   server.port = absl::GetFlag(FLAGS_port);
-  server.auth_token = absl::GetFlag(FLAGS_auth_token);
-  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
-    ASSIGN_OR_RETURN(server.auth_token, ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file)));
-  }
   server.insecure = absl::GetFlag(FLAGS_insecure);
   server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
-  RETURN_IF_ERROR(server.Validate());
+  RETURN_IF_ERROR(ServerSecurityFromFlags(&server));
+  ASSIGN_OR_RETURN(ChannelConfig env_channel, ChannelFromFlags(absl::GetFlag(FLAGS_env_server)));
   ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
 
   // The networks are sized from the domain's spec, which an env server gives.
@@ -114,8 +110,7 @@ absl::Status Run() {
     return absl::InvalidArgumentError("--spec_timeout_s must be positive");
   }
   ASSIGN_OR_RETURN(v1::DomainSpec spec,
-                   FetchSpec(ChannelConfig{absl::GetFlag(FLAGS_env_server), server.auth_token},
-                             domain, domain_options,
+                   FetchSpec(env_channel, domain, domain_options,
                              absl::Seconds(absl::GetFlag(FLAGS_spec_timeout_s))));
   ASSIGN_OR_RETURN(learner::Preset trainer, learner::PresetFrom(options, spec));
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));

@@ -23,3 +23,15 @@ target_compile_definitions(cli_test PRIVATE
   MPDQN_ROLLOUT_BIN="$<TARGET_FILE:mpdqn-rollout>")
 add_dependencies(cli_test mpdqn-env-server mpdqn-learner mpdqn-actor mpdqn-train mpdqnctl mpdqn-rollout)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# TLS, mutual TLS and tokens end to end (certificates made with deploy/make_certs.sh, openssl).
+add_executable(tls_test tls_test.cc)
+target_link_libraries(tls_test PRIVATE mpdqn_process_testing GTest::gtest_main)
+target_compile_definitions(tls_test PRIVATE
+  MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MPDQN_ENV_SERVER_BIN="$<TARGET_FILE:mpdqn-env-server>"
+  MPDQN_LEARNER_BIN="$<TARGET_FILE:mpdqn-learner>"
+  MPDQN_ACTOR_BIN="$<TARGET_FILE:mpdqn-actor>"
+  MPDQN_CTL_BIN="$<TARGET_FILE:mpdqnctl>")
+add_dependencies(tls_test mpdqn-env-server mpdqn-learner mpdqn-actor mpdqnctl)
+gtest_discover_tests(tls_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

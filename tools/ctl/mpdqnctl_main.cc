@@ -12,6 +12,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "common/grpc/grpc_util.h"
+#include "common/grpc/security_flags.h"
 #include "common/status.h"
 #include "google/protobuf/util/json_util.h"
 #include "mpdqn/v1/actor_service.grpc.pb.h"
@@ -19,7 +20,6 @@
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 
 ABSL_FLAG(std::string, target, "127.0.0.1:50061", "Learner (or env server) host:port.");
-ABSL_FLAG(std::string, auth_token, "", "Bearer token, if the server needs one.");
 ABSL_FLAG(bool, json, false, "Print the raw status as JSON.");
 ABSL_FLAG(double, interval_s, 2.0, "Refresh period of `watch`.");
 ABSL_FLAG(double, deadline_s, 5.0, "Deadline of each call.");
@@ -114,7 +114,12 @@ absl::StatusOr<std::string> Status(const ChannelConfig& channel,
 }
 
 int Main(const std::string& command) {
-  ChannelConfig channel{absl::GetFlag(FLAGS_target), absl::GetFlag(FLAGS_auth_token)};
+  auto configured = ChannelFromFlags(absl::GetFlag(FLAGS_target));
+  if (!configured.ok()) {
+    std::fprintf(stderr, "mpdqnctl: %s\n", configured.status().ToString().c_str());
+    return 2;
+  }
+  const ChannelConfig channel = *configured;
   auto ch = MakeChannel(channel);
   if (!ch.ok()) {
     std::fprintf(stderr, "mpdqnctl: %s\n", ch.status().ToString().c_str());
@@ -184,7 +189,7 @@ int Main(const std::string& command) {
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
-      "mpdqnctl status|watch|checkpoint|latency --target host:port [--json] [--auth_token T]");
+      "mpdqnctl status|watch|checkpoint|latency --target host:port [--json] [--auth_token[_file] T] [--tls_ca CA [--tls_cert C --tls_key K]]");
   std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
   if (rest.size() != 2) {
     std::fprintf(stderr, "usage: mpdqnctl status|watch|checkpoint --target host:port\n");

@@ -9,6 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "common/logging.h"
+#include "common/grpc/security_flags.h"
 #include "env_server/client/env_client.h"
 #include "spdlog/spdlog.h"
 
@@ -17,16 +18,17 @@ ABSL_FLAG(std::string, domain, "platform", "Domain id (platform, goal, ...).");
 ABSL_FLAG(int, num_envs, 16, "Environments in the session.");
 ABSL_FLAG(int, episodes, 1000, "Episodes to complete.");
 ABSL_FLAG(uint64_t, seed, 1, "Environment seed (env i gets seed + i) and policy seed.");
-ABSL_FLAG(std::string, auth_token, "", "Bearer token, if the server needs one.");
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("Random-policy rollout against an env server.");
   absl::ParseCommandLine(argc, argv);
   mpdqn::InitLogging("info").IgnoreError();
-  mpdqn::ChannelConfig channel;
-  channel.target = absl::GetFlag(FLAGS_target);
-  channel.auth_token = absl::GetFlag(FLAGS_auth_token);
-  auto client = mpdqn::EnvClient::Connect(channel);
+  auto channel = mpdqn::ChannelFromFlags(absl::GetFlag(FLAGS_target));
+  if (!channel.ok()) {
+    spdlog::critical("{}", channel.status().ToString());
+    return 2;
+  }
+  auto client = mpdqn::EnvClient::Connect(*channel);
   if (!client.ok()) {
     spdlog::critical("{}", client.status().ToString());
     return 2;

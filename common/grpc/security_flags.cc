@@ -1,0 +1,51 @@
+#include "common/grpc/security_flags.h"
+
+#include "absl/flags/flag.h"
+#include "common/status.h"
+
+ABSL_FLAG(std::string, auth_token, "",
+          "Bearer token: servers require it on every call, clients send it.");
+ABSL_FLAG(std::string, auth_token_file, "", "File holding the bearer token (wins over --auth_token).");
+ABSL_FLAG(std::string, tls_cert, "",
+          "PEM certificate of this process: served with --tls_key; presented to servers as a "
+          "client certificate when --tls_ca is set.");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert.");
+ABSL_FLAG(std::string, tls_client_ca, "",
+          "Servers: require client certificates signed by this PEM CA (mutual TLS).");
+ABSL_FLAG(std::string, tls_ca, "",
+          "Clients: connect with TLS and trust this PEM CA (the server's name or IP must be in "
+          "its certificate).");
+
+namespace mpdqn {
+
+absl::StatusOr<std::string> TokenFromFlags() {
+  if (!absl::GetFlag(FLAGS_auth_token_file).empty()) {
+    return ReadTokenFile(absl::GetFlag(FLAGS_auth_token_file));
+  }
+  return absl::GetFlag(FLAGS_auth_token);
+}
+
+absl::Status ServerSecurityFromFlags(ServerConfig* server) {
+  ASSIGN_OR_RETURN(server->auth_token, TokenFromFlags());
+  server->tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
+  server->tls_key_file = absl::GetFlag(FLAGS_tls_key);
+  server->tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
+  return server->Validate();
+}
+
+absl::StatusOr<ChannelConfig> ChannelFromFlags(const std::string& target) {
+  ChannelConfig c;
+  c.target = target;
+  ASSIGN_OR_RETURN(c.auth_token, TokenFromFlags());
+  c.tls_ca_file = absl::GetFlag(FLAGS_tls_ca);
+  if (!c.tls_ca_file.empty()) {
+    c.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
+    c.tls_key_file = absl::GetFlag(FLAGS_tls_key);
+    if (c.tls_cert_file.empty() != c.tls_key_file.empty()) {
+      return absl::InvalidArgumentError("a client certificate needs both --tls_cert and --tls_key");
+    }
+  }
+  return c;
+}
+
+}  // namespace mpdqn

@@ -1,0 +1,25 @@
+// The security flags every binary that serves or connects shares, defined once here:
+//   --auth_token, --auth_token_file  bearer token: servers require it, clients send it (the file
+//                                    wins; trailing whitespace is stripped)
+//   --tls_cert, --tls_key            this process's certificate and key (PEM): its servers serve
+//                                    them; as a client it presents them when --tls_ca is set
+//   --tls_client_ca                  servers: require client certificates signed by this CA
+//                                    (mutual TLS)
+//   --tls_ca                         clients: connect with TLS, trusting this CA; the server's
+//                                    name or IP must be in its certificate's SAN
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "common/grpc/grpc_util.h"
+
+namespace mpdqn {
+
+absl::StatusOr<std::string> TokenFromFlags();
+// Token, certificate, key and client CA for a server this process runs.
+absl::Status ServerSecurityFromFlags(ServerConfig* server);
+// Token, CA and (with a CA) client certificate for `target`.
+absl::StatusOr<ChannelConfig> ChannelFromFlags(const std::string& target);
+
+}  // namespace mpdqn
