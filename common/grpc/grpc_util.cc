@@ -167,6 +167,9 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& 
               static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_timeout)));
   args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  // A name with several addresses (a Kubernetes headless Service): calls go round-robin over
+  // them, so actors' sessions spread over the env servers. One address: as pick_first.
+  args.SetLoadBalancingPolicyName("round_robin");
   // Reconnect quickly after a server restart.
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);

@@ -36,6 +36,9 @@ ABSL_FLAG(std::string, checkpoint_dir, "", "Directory for checkpoints (atomic, n
 ABSL_FLAG(int64_t, checkpoint_every, 10000, "Updates between periodic checkpoints (0 = off).");
 ABSL_FLAG(int, keep_checkpoints, 3, "Checkpoints kept.");
 ABSL_FLAG(bool, resume, false, "Start from the newest checkpoint in --checkpoint_dir.");
+ABSL_FLAG(bool, resume_if_any, false,
+          "Like --resume, but start fresh when --checkpoint_dir holds no checkpoint yet (for "
+          "restarted pods and requeued jobs).");
 ABSL_FLAG(int64_t, publish_every, 50, "Updates between published policy versions.");
 ABSL_FLAG(int64_t, max_update_backlog, 2000, "Delay acknowledgements while more updates are owed.");
 ABSL_FLAG(int, max_message_bytes, 16 << 20,
@@ -127,9 +130,14 @@ absl::Status Run() {
   config.keep_checkpoints = absl::GetFlag(FLAGS_keep_checkpoints);
   RETURN_IF_ERROR(config.Validate());
   learner::Learner learner(config, device);
-  if (absl::GetFlag(FLAGS_resume)) {
+  if (absl::GetFlag(FLAGS_resume) || absl::GetFlag(FLAGS_resume_if_any)) {
     if (config.checkpoint_dir.empty()) return absl::InvalidArgumentError("--resume needs --checkpoint_dir");
-    RETURN_IF_ERROR(learner.Resume());
+    absl::Status resumed = learner.Resume();
+    if (absl::IsNotFound(resumed) && !absl::GetFlag(FLAGS_resume)) {
+      spdlog::info("no checkpoint in {} yet: starting fresh", config.checkpoint_dir);
+    } else {
+      RETURN_IF_ERROR(resumed);
+    }
   }
 
   learner::LearnerServiceImpl service(&learner, server.auth_token);
