@@ -123,9 +123,23 @@ done
 ((${before:-0} >= 500)) || { echo "actors did not start training"; exit 1; }
 kill -0 "${actor_pids[0]}" 2>/dev/null || { echo "actor a1 finished before the cut"; exit 1; }
 say "cutting ${addr[a1]}'s link for 10 s at $before episodes"
+a1_episodes() {  # a1's episodes as the learner counts them
+  # shellcheck disable=SC2046
+  ctl a2 $(tls a2) | python3 -c 'import json,sys; print(next((int(a["episodes"]) for a in json.load(sys.stdin).get("actors", []) if a["actorId"] == "a1"), 0))'
+}
 ip -n "$tag-a1" link set "${tag}a1" down
-sleep 10
+sleep 1
+at_cut=$(a1_episodes)
+sleep 9
 ip -n "$tag-a1" link set "${tag}a1" up
+up=$(date +%s.%N)
+recovered=""
+for _ in $(seq 600); do  # until the learner stores a1's next episode (up to 60 s)
+  if (($(a1_episodes) > at_cut)); then recovered=$(date +%s.%N); break; fi
+  sleep 0.1
+done
+[[ -n $recovered ]] || { echo "actor a1 stored nothing within 60 s of its link coming back"; exit 1; }
+say "link back up: a1's next episode stored after $(python3 -c "print(f'{$recovered - $up:.1f}')") s (a1 had $at_cut at the cut)"
 for p in "${actor_pids[@]}"; do
   for _ in $(seq 1200); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
   kill -0 "$p" 2>/dev/null && { echo "actor $p did not finish"; exit 1; }
@@ -148,5 +162,6 @@ say "learner received $received episodes; actors saw $sum acknowledged"
 ((received == sum)) || { echo "exactly-once violated: learner $received, actors $sum"; exit 1; }
 ((received > before)) || { echo "no progress after the link cut"; exit 1; }
 a1_sessions=$(sed -n 's/.*"sessions":\([0-9]*\).*/\1/p' "$work/a1.json")
-say "actor a1 opened $a1_sessions env session(s) (a reconnect after the cut if > 1)"
+a1_dropped=$(sed -n 's/.*"dropped":\([0-9]*\).*/\1/p' "$work/a1.json")
+say "actor a1 opened $a1_sessions env session(s) (a reconnect after the cut if > 1); $a1_dropped episodes in flight in the lost session dropped, 0 acknowledged lost"
 say "PASSED"
