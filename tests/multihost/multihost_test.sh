@@ -25,6 +25,7 @@ declare -A addr=([l]=10.231.7.1 [e]=10.231.7.2 [a1]=10.231.7.11 [a2]=10.231.7.12
 pids=()
 cleanup() {
   local rc=$?
+  [[ -n ${watchdog:-} ]] && kill "$watchdog" 2>/dev/null || true
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   sleep 0.5
   for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
@@ -36,6 +37,14 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT INT TERM
+# Our own time limit, below CTest's (600 s), so that a hung run still cleans up; and namespaces a
+# killed earlier run left behind (its pid no longer alive) are removed first.
+( sleep 480; echo "[multihost] timed out after 480 s"; kill -TERM $$ ) 2>/dev/null &
+watchdog=$!
+for stale in $(ip netns list 2>/dev/null | sed -n 's/^\(m\([0-9]\+\)-\(l\|e\|a1\|a2\|br\)\)\b.*/\1 \2/p' | awk '{print $1 ":" $2}'); do
+  ns=${stale%%:*} pid=${stale##*:}
+  kill -0 "$pid" 2>/dev/null || ip netns del "$ns" 2>/dev/null || true
+done
 
 say() { echo "[multihost] $*"; }
 in_ns() { local h=$1; shift; ip netns exec "$tag-$h" "$@"; }

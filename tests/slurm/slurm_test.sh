@@ -22,6 +22,7 @@ chmod 755 "$tmp"
 daemons=()
 cleanup() {
   local rc=$?
+  [[ -n ${watchdog:-} ]] && kill "$watchdog" 2>/dev/null || true
   [[ -f $tmp/slurm.conf ]] && SLURM_CONF=$tmp/slurm.conf scancel --quiet --user=root 2>/dev/null || true
   for p in "${daemons[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   sleep 1
@@ -33,6 +34,8 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT INT TERM
+( sleep 780; echo "[slurm] timed out after 780 s"; kill -TERM $$ ) 2>/dev/null &  # below CTest's 900 s
+watchdog=$!
 
 # munge with its own key and socket.
 mkdir -p "$tmp/munge"
