@@ -261,15 +261,20 @@ TEST(EpisodeSink, ResendsUnacknowledgedRequestsInOrderAfterABrokenStream) {
   EXPECT_EQ(sink.unacknowledged(), 0u);
   EXPECT_EQ(sink.streams_opened(), 2);
   EXPECT_EQ(learner.stored(), 10u);
-  EXPECT_EQ(learner.duplicates(), 0);
-  // Stream 2 begins with the first unacknowledged request (3) and counts up without gaps.
-  uint64_t expect = 3;
+  // Stream 2 begins with the first request the sink holds unacknowledged — 3, the one the
+  // learner dropped, or earlier when an acknowledgement the learner wrote was lost with the
+  // stream (then the learner finds it stored: a duplicate) — and counts up without gaps.
+  uint64_t first = 0, expect = 0;
   for (const auto& r : learner.received()) {
     EXPECT_EQ(r.stream_id, sink.stream_id());
     if (r.stream != 2) continue;
+    if (first == 0) first = expect = r.sequence;
     EXPECT_EQ(r.sequence, expect++);
   }
+  EXPECT_GE(first, 1u);
+  EXPECT_LE(first, 3u);
   EXPECT_EQ(expect, 11u);
+  EXPECT_EQ(learner.duplicates(), static_cast<int>(3 - first));
 }
 
 // The learner stored a request but its acknowledgement was lost with the stream: the sink sends
