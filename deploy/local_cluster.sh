@@ -4,6 +4,8 @@
 #   deploy/local_cluster.sh up [--config FILE] [--env_servers E] [--actors A] [--num_envs N]
 #                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
 #                              [--submit_window W]  (actors: unacknowledged requests, default 4)
+#                              [--secure]  (every process requires mutual TLS and a token, made
+#                              in DIR/secrets with deploy/make_certs.sh; later commands use them)
 #   deploy/local_cluster.sh wait --episodes N [--poll_s 10] [--run_dir DIR]   progress until the
 #                              learner has received N training episodes
 #   deploy/local_cluster.sh eval --episodes N [--run_dir DIR]   greedy evaluation of the current
@@ -18,7 +20,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${MPDQN_BUILD_DIR:-build}
 cmd=${1:-}; shift || true
 config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
-episodes=0 poll_s=10 submit_window=""
+episodes=0 poll_s=10 submit_window="" secure=0
 while (($#)); do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -31,10 +33,21 @@ while (($#)); do
     --episodes) episodes=$2; shift 2 ;;
     --poll_s) poll_s=$2; shift 2 ;;
     --submit_window) submit_window=$2; shift 2 ;;
+    --secure) secure=1; shift ;;
     *) echo "local_cluster: unknown option $1" >&2; exit 2 ;;
   esac
 done
 [[ -z $run_dir && -L runs/cluster-latest ]] && [[ $cmd != up ]] && run_dir=$(readlink runs/cluster-latest)
+
+sec=()
+security() {  # the TLS and token flags when the run directory holds secrets (--secure)
+  sec=()
+  [[ -n $run_dir && -s $run_dir/secrets/token ]] || return 0
+  sec=(--auth_token_file="$run_dir/secrets/token" --tls_ca="$run_dir/secrets/ca.pem"
+       --tls_client_ca="$run_dir/secrets/ca.pem" --tls_cert="$run_dir/secrets/localhost.pem"
+       --tls_key="$run_dir/secrets/localhost.key")
+}
+security
 
 wait_port() {  # wait_port FILE PID NAME
   for _ in $(seq 200); do
@@ -46,14 +59,14 @@ wait_port() {  # wait_port FILE PID NAME
 }
 
 status() {
-  "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$run_dir/learner.port")"
+  "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$run_dir/learner.port")" "${sec[@]}"
 }
 
 field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
 
 actor_status() {
   for f in "$run_dir"/actor-*.status.port; do
-    [[ -s $f ]] && "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$f")" || true
+    [[ -s $f ]] && "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$f")" "${sec[@]}" || true
   done
 }
 
@@ -62,9 +75,16 @@ case $cmd in
     run_dir=${run_dir:-runs/cluster-$(date +%Y%m%d-%H%M%S)}
     mkdir -p "$run_dir"/{logs,checkpoints} runs
     ln -sfn "$(cd "$run_dir" && pwd)" runs/cluster-latest
+    if ((secure)); then
+      mkdir -p "$run_dir/secrets"
+      (umask 077; head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$run_dir/secrets/token")
+      deploy/make_certs.sh "$run_dir/secrets" localhost,127.0.0.1 >/dev/null
+      security
+      echo "[cluster] mutual TLS and a token required (secrets in $run_dir/secrets)"
+    fi
     targets=()
     for i in $(seq "$env_servers"); do
-      "$build/env_server/mpdqn-env-server" --port=0 --port_file="$run_dir/env$i.port" \
+      "$build/env_server/mpdqn-env-server" --port=0 --port_file="$run_dir/env$i.port" "${sec[@]}" \
         >"$run_dir/logs/env$i.log" 2>&1 &
       echo $! >"$run_dir/env$i.pid"
       wait_port "$run_dir/env$i.port" $! "env server $i"
@@ -74,19 +94,19 @@ case $cmd in
     "$build/learner/service/mpdqn-learner" --config="$config" --set="$set" --port=0 \
       --env_server="${targets[0]}" \
       --port_file="$run_dir/learner.port" --checkpoint_dir="$run_dir/checkpoints" \
-      --metrics="$run_dir/learner_metrics.jsonl" >"$run_dir/logs/learner.log" 2>&1 &
+      --metrics="$run_dir/learner_metrics.jsonl" "${sec[@]}" >"$run_dir/logs/learner.log" 2>&1 &
     echo $! >"$run_dir/learner.pid"
     wait_port "$run_dir/learner.port" $! learner
     learner="127.0.0.1:$(cat "$run_dir/learner.port")"
     for i in $(seq "$actors"); do
       "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
         --env_servers="$envs" --num_envs="$num_envs" --seed=$((i * 7919)) --actor_id="actor-$i" \
-        --summary_file="$run_dir/actor-$i.summary.json" --status_port=0 \
+        --summary_file="$run_dir/actor-$i.summary.json" --status_port=0 "${sec[@]}" \
         ${submit_window:+--submit_window="$submit_window"} --status_port_file="$run_dir/actor-$i.status.port" >"$run_dir/logs/actor-$i.log" 2>&1 &
       echo $! >"$run_dir/actor-$i.pid"
     done
     "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
-      --env_servers="$envs" --num_envs=10 --seed=424242 --eval --actor_id=eval \
+      --env_servers="$envs" --num_envs=10 --seed=424242 --eval --actor_id=eval "${sec[@]}" \
       >"$run_dir/logs/eval.log" 2>&1 &
     echo $! >"$run_dir/eval.pid"
     echo "[cluster] up in $run_dir: learner $learner, env servers $envs, $actors actors + 1 eval actor"
@@ -94,7 +114,7 @@ case $cmd in
       while true; do
         sleep 10
         status || true
-        updates=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" 2>/dev/null |
+        updates=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" "${sec[@]}" 2>/dev/null |
           sed -n 's/.*"updates": "\{0,1\}\([0-9]*\).*/\1/p' | head -1)
         [[ -n $updates ]] && ((updates >= wait_updates)) && break
       done
@@ -105,7 +125,7 @@ case $cmd in
     learner="127.0.0.1:$(cat "$run_dir/learner.port")" start=$SECONDS
     while true; do
       sleep "$poll_s"
-      json=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner")
+      json=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" "${sec[@]}")
       got=$(field episodesReceived <<<"$json")
       printf '[cluster] %4ds  episodes %s/%s  updates %s  training return(100) %s  eval return(100) %s  P(goal) %s\n' \
         $((SECONDS - start)) "${got:-0}" "$episodes" "$(field updates <<<"$json")" \
@@ -118,7 +138,7 @@ case $cmd in
     "$build/actor/mpdqn-actor" --config "$config" --learner "127.0.0.1:$(cat "$run_dir/learner.port")" \
       --env_servers "127.0.0.1:$(cat "$run_dir/env1.port")" --num_envs 50 --seed 777 --eval \
       --actor_id final-eval --max_episodes "${episodes:-1000}" --eval_round "${episodes:-1000}" \
-      --eval_pause_s 0 --summary_file "$run_dir/final_eval.json" >"$run_dir/logs/final-eval.log" 2>&1
+      --eval_pause_s 0 --summary_file "$run_dir/final_eval.json" "${sec[@]}" >"$run_dir/logs/final-eval.log" 2>&1
     cat "$run_dir/final_eval.json"
     ;;
   status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status; actor_status ;;
