@@ -16,6 +16,14 @@ option(MPDQN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # A clang build of the torch-free code with libFuzzer, ASan and UBSan, and only the fuzz
 # targets of tests/fuzz (tools/fuzz.sh configures and runs it).
 option(MPDQN_FUZZ "Build the libFuzzer targets only (clang, ASan + UBSan)" OFF)
+# The sanitizer lane: the torch-free code (common/, env_server/) and its unit, parity and
+# service tests with ASan + UBSan (tools/sanitize.sh configures and runs it).
+option(MPDQN_ASAN_LANE "Build the torch-free code and its tests with ASan + UBSan" OFF)
+if(MPDQN_FUZZ OR MPDQN_ASAN_LANE)
+  set(MPDQN_TORCH_FREE ON)
+else()
+  set(MPDQN_TORCH_FREE OFF)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -32,6 +40,11 @@ if(MPDQN_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link ${MPDQN_SANITIZE} -g)
   add_link_options(${MPDQN_SANITIZE})
 endif()
+if(MPDQN_ASAN_LANE)
+  set(MPDQN_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${MPDQN_SANITIZE} -g)
+  add_link_options(${MPDQN_SANITIZE})
+endif()
 
 find_package(Threads REQUIRED)
 find_package(absl REQUIRED)
@@ -40,7 +53,7 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 # LibTorch: Debian's libtorch-dev (CPU) unless MPDQN_TORCH_PREFIX (CMake or environment) names
 # another, e.g. a CUDA build inside a pip torch: python3 -c 'import torch; print(torch.utils.cmake_prefix_path)'
-if(NOT MPDQN_FUZZ)
+if(NOT MPDQN_TORCH_FREE)
 set(MPDQN_TORCH_PREFIX "$ENV{MPDQN_TORCH_PREFIX}" CACHE PATH "LibTorch prefix (empty: the system's)")
 if(MPDQN_TORCH_PREFIX)
   list(PREPEND CMAKE_PREFIX_PATH "${MPDQN_TORCH_PREFIX}")
@@ -55,7 +68,7 @@ if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
     "protobuf and abseil use the C++11 ABI. Use a cxx11-ABI LibTorch (the 'cxx11 ABI' LibTorch "
     "archive, or a pip torch for which torch.compiled_with_cxx11_abi() is True).")
 endif()
-endif()  # NOT MPDQN_FUZZ
+endif()  # NOT MPDQN_TORCH_FREE
 
 include(cmake/mpdqn_proto.cmake)
 
@@ -64,6 +77,16 @@ add_subdirectory(common)
 add_subdirectory(env_server)
 if(MPDQN_FUZZ)
   add_subdirectory(tests/fuzz)
+  return()
+endif()
+if(MPDQN_ASAN_LANE)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests/testing)
+  add_subdirectory(tests/common)
+  add_subdirectory(tests/domains)
+  add_subdirectory(tests/env_server)
   return()
 endif()
 add_subdirectory(actor)

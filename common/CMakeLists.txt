@@ -7,7 +7,7 @@ target_link_libraries(mpdqn_common PUBLIC absl::status absl::statusor absl::stri
                       spdlog::spdlog Threads::Threads)
 
 add_subdirectory(grpc)
-if(NOT MPDQN_FUZZ)
+if(NOT MPDQN_TORCH_FREE)
   add_subdirectory(nets)  # LibTorch
 endif()
 add_subdirectory(wire)

@@ -4,7 +4,7 @@ add_library(mpdqn_wire STATIC episode_wire.cc status_wire.cc)
 add_library(mpdqn::wire ALIAS mpdqn_wire)
 target_link_libraries(mpdqn_wire PUBLIC mpdqn::common mpdqn::proto)
 
-if(NOT MPDQN_FUZZ)
+if(NOT MPDQN_TORCH_FREE)
   add_library(mpdqn_policy_wire STATIC policy_wire.cc)
   add_library(mpdqn::policy_wire ALIAS mpdqn_policy_wire)
   target_link_libraries(mpdqn_policy_wire PUBLIC mpdqn::nets mpdqn::proto)

@@ -13,6 +13,10 @@ shopt -s nullglob
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 build=$(cd "${1:-build}" && pwd)
 skip() { echo "SKIPPED: $*"; exit 77; }
+# Our own time limit, below CTest's (600 s): `timeout` sends SIGTERM, the trap below cleans up.
+if [[ -z ${MPDQN_MULTIHOST_TIMED:-} ]]; then
+  MPDQN_MULTIHOST_TIMED=1 exec timeout --kill-after=30 480 "$0" "$@"
+fi
 [[ $(id -u) == 0 ]] || skip "needs root for network namespaces (run as root, as CI does)"
 command -v ip >/dev/null || skip "needs iproute2 (ip netns)"
 ip netns list >/dev/null 2>&1 || skip "ip netns is not usable here"
@@ -25,11 +29,13 @@ declare -A addr=([l]=10.231.7.1 [e]=10.231.7.2 [a1]=10.231.7.11 [a2]=10.231.7.12
 pids=()
 cleanup() {
   local rc=$?
-  [[ -n ${watchdog:-} ]] && kill "$watchdog" 2>/dev/null || true
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   sleep 0.5
   for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  for h in "${hosts[@]}" br; do ip netns del "$tag-$h" 2>/dev/null || true; done
+  for h in "${hosts[@]}" br; do  # whatever still runs inside a namespace goes with it
+    ip netns pids "$tag-$h" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+    ip netns del "$tag-$h" 2>/dev/null || true
+  done
   if ((rc != 0 && rc != 77)); then
     for f in "$work"/*.log; do echo "---- $f"; tail -20 "$f"; done
   fi
@@ -37,17 +43,20 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT INT TERM
-# Our own time limit, below CTest's (600 s), so that a hung run still cleans up; and namespaces a
-# killed earlier run left behind (its pid no longer alive) are removed first.
-( sleep 480; echo "[multihost] timed out after 480 s"; kill -TERM $$ ) 2>/dev/null &
-watchdog=$!
+# Namespaces (and their processes) a killed earlier run left behind (its pid no longer alive)
+# are removed first.
 for stale in $(ip netns list 2>/dev/null | sed -n 's/^\(m\([0-9]\+\)-\(l\|e\|a1\|a2\|br\)\)\b.*/\1 \2/p' | awk '{print $1 ":" $2}'); do
   ns=${stale%%:*} pid=${stale##*:}
-  kill -0 "$pid" 2>/dev/null || ip netns del "$ns" 2>/dev/null || true
+  if ! kill -0 "$pid" 2>/dev/null; then
+    ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+    ip netns del "$ns" 2>/dev/null || true
+  fi
 done
 
 say() { echo "[multihost] $*"; }
 in_ns() { local h=$1; shift; ip netns exec "$tag-$h" "$@"; }
+# In the background, as the process itself (so that $! is the server's pid).
+bg_in_ns() { local h=$1; shift; exec ip netns exec "$tag-$h" "$@"; }
 
 # The network: a bridge namespace and one veth pair per host.
 ip netns add "$tag-br"
@@ -78,11 +87,11 @@ config=deploy/configs/platform_mpdqn.conf
 set_=batch_size=32,initial_memory_threshold=200,epsilon_episodes=300,seed=3
 
 # shellcheck disable=SC2046
-in_ns e "$build/env_server/mpdqn-env-server" --address="${addr[e]}" --port=50051 $(tls e) \
+bg_in_ns e "$build/env_server/mpdqn-env-server" --address="${addr[e]}" --port=50051 $(tls e) \
   >"$work/env.log" 2>&1 &
 pids+=($!)
 # shellcheck disable=SC2046
-in_ns l "$build/learner/service/mpdqn-learner" --config=$config --set=$set_ \
+bg_in_ns l "$build/learner/service/mpdqn-learner" --config=$config --set=$set_ \
   --address="${addr[l]}" --port=50061 --env_server="${addr[e]}:50051" $(tls l) \
   --publish_every=20 >"$work/learner.log" 2>&1 &
 pids+=($!)
@@ -115,7 +124,7 @@ say "refused: no token (UNAUTHENTICATED), untrusted CA, no client certificate, p
 # Two actor hosts train; actor 1's link goes down for 10 s while it runs.
 for h in a1 a2; do
   # shellcheck disable=SC2046
-  in_ns $h "$build/actor/mpdqn-actor" --config=$config --set=$set_ --actor_id=$h \
+  bg_in_ns $h "$build/actor/mpdqn-actor" --config=$config --set=$set_ --actor_id=$h \
     --learner="${addr[l]}:50061" --env_servers="${addr[e]}:50051" --num_envs=4 \
     --seed=$((RANDOM + 1)) --max_episodes=8000 --summary_file="$work/$h.json" $(tls $h) \
     >"$work/$h.log" 2>&1 &

@@ -11,6 +11,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 src=$PWD
 build=$(cd "${1:-build}" && pwd)
 skip() { echo "SKIPPED: $*"; exit 77; }
+# Our own time limit, below CTest's (900 s): `timeout` sends SIGTERM, the trap below cleans up.
+if [[ -z ${MPDQN_SLURM_TIMED:-} ]]; then
+  MPDQN_SLURM_TIMED=1 exec timeout --kill-after=30 780 "$0" "$@"
+fi
 [[ $(id -u) == 0 ]] || skip "needs root to run munged, slurmctld and slurmd (CI runs as root)"
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null 2>&1 ||
@@ -22,7 +26,6 @@ chmod 755 "$tmp"
 daemons=()
 cleanup() {
   local rc=$?
-  [[ -n ${watchdog:-} ]] && kill "$watchdog" 2>/dev/null || true
   [[ -f $tmp/slurm.conf ]] && SLURM_CONF=$tmp/slurm.conf scancel --quiet --user=root 2>/dev/null || true
   for p in "${daemons[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   sleep 1
@@ -34,8 +37,6 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT INT TERM
-( sleep 780; echo "[slurm] timed out after 780 s"; kill -TERM $$ ) 2>/dev/null &  # below CTest's 900 s
-watchdog=$!
 
 # munge with its own key and socket.
 mkdir -p "$tmp/munge"
