@@ -155,6 +155,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     v1::EpisodeData data;
     while (!stop && !quota.done()) {
       apply_newest();
+      collector.set_policy_version(applied_version);
       acting.Act(config.evaluation ? -1.0 : epsilon, &request);
       if (absl::Status s = collector.Step(request, &quota, &finished); !s.ok()) {
         summary.dropped += num_envs;
@@ -169,7 +170,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
         data.Clear();
         EpisodeToProto(f.episode, &data);
         data.set_goal_scored(f.summary.goal);
-        data.set_policy_version(applied_version);
+        data.set_policy_version(f.policy_version);
         sink.Add(data, f.episode.length());
         ++summary.episodes;
         return_sum += f.summary.episode_return;

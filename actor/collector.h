@@ -51,12 +51,15 @@ class Collector {
   absl::Status Step(const v1::StepRequest& request, EpisodeQuota* quota,
                     std::vector<FinishedEpisode>* finished);
   int64_t steps() const { return steps_; }  // environment steps so far
+  // The policy version the next steps act with; stamped on every episode that ends.
+  void set_policy_version(uint64_t version) { policy_version_ = version; }
 
  private:
   PolicyActor* actor_;
   BatchedEnvironment* env_;
   v1::StepResponse response_;
   int64_t steps_ = 0;
+  uint64_t policy_version_ = 0;
 };
 
 }  // namespace mpdqn::actor

@@ -28,6 +28,7 @@ struct FinishedEpisode {
   Episode episode;
   EpisodeSummary summary;
   bool counted = true;  // within the collector's quota (see actor/collector.h)
+  uint64_t policy_version = 0;  // of the weights it ended with (the collector's, when set)
 };
 
 class PolicyActor {

@@ -202,10 +202,14 @@ TEST(Collector, CountsExactlyTheQuota) {
   std::vector<FinishedEpisode> finished;
   int counted = 0, uncounted = 0, steps = 0;
   while (!quota.done()) {
+    collector.set_policy_version(100 + steps);
     actor.Act(1.0, &request);
     ASSERT_TRUE(collector.Step(request, &quota, &finished).ok());
+    for (const auto& f : finished) {
+      (f.counted ? counted : uncounted)++;
+      EXPECT_EQ(f.policy_version, 100u + steps);  // the version the ending step acted with
+    }
     ++steps;
-    for (const auto& f : finished) (f.counted ? counted : uncounted)++;
   }
   EXPECT_EQ(counted, 7);
   EXPECT_EQ(quota.taken(), 7);
