@@ -11,7 +11,6 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
-#include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
 #include "actor/actor_runtime.h"
 #include "common/config_file.h"
@@ -57,10 +56,8 @@ absl::StatusOr<actor::ActorConfig> ConfigFromFlags() {
   // The actor reads only the domain and exploration keys; the rest is the learner's.
   OptionReader r(options);
   ASSIGN_OR_RETURN(c.domain, r.String("domain", "platform"));
+  c.domain_options = r.Prefixed("domain.");
   ASSIGN_OR_RETURN(c.exploration, ExplorationConfigFrom(r));
-  for (const auto& [k, v] : options) {
-    if (absl::StartsWith(k, "domain.")) c.domain_options.emplace_back(k.substr(7), v);
-  }
   c.evaluation = absl::GetFlag(FLAGS_eval);
   c.actor_id = absl::GetFlag(FLAGS_actor_id);
   if (c.actor_id.empty()) c.actor_id = (c.evaluation ? "eval-" : "actor-") + std::to_string(getpid());

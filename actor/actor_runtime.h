@@ -18,6 +18,7 @@
 #include "common/episode_window.h"
 #include "common/exploration_config.h"
 #include "common/grpc/grpc_util.h"
+#include "common/options.h"
 #include "common/rate_meter.h"
 #include "mpdqn/v1/actor_service.grpc.pb.h"
 
@@ -25,7 +26,7 @@ namespace mpdqn::actor {
 
 struct ActorConfig {
   std::string domain = "platform";
-  std::vector<std::pair<std::string, std::string>> domain_options;  // sent with OpenSession
+  OptionMap domain_options;  // sent with OpenSession
   ExplorationConfig exploration;
   ChannelConfig learner;                 // target, token, TLS
   std::vector<ChannelConfig> env_servers;  // tried round-robin

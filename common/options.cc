@@ -14,6 +14,17 @@ const std::string* OptionReader::Find(const std::string& key) {
   return it == options_.end() ? nullptr : &it->second;
 }
 
+OptionMap OptionReader::Prefixed(const std::string& prefix) {
+  OptionMap out;
+  for (auto it = options_.lower_bound(prefix);
+       it != options_.end() && it->first.compare(0, prefix.size(), prefix) == 0; ++it) {
+    used_.insert(it->first);
+    resolved_[it->first] = it->second;
+    out[it->first.substr(prefix.size())] = it->second;
+  }
+  return out;
+}
+
 absl::StatusOr<bool> OptionReader::Bool(const std::string& key, bool default_value) {
   const std::string* v = Find(key);
   bool out = default_value;

@@ -21,6 +21,9 @@ class OptionReader {
   absl::StatusOr<double> Double(const std::string& key, double default_value, double min,
                                 double max);
   absl::StatusOr<std::string> String(const std::string& key, const std::string& default_value);
+  // Every option whose key starts with `prefix`, prefix removed (e.g. "domain." for a domain's
+  // own options); all of them count as read.
+  OptionMap Prefixed(const std::string& prefix);
 
   // InvalidArgument naming every key that no accessor has read.
   absl::Status CheckAllUsed() const;

@@ -137,16 +137,21 @@ grpc::Status CheckAuth(const grpc::ServerContextBase& context, const std::string
   return grpc::Status::OK;
 }
 
-absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config) {
-  if (config.target.empty()) return absl::InvalidArgumentError("empty target address");
-  std::shared_ptr<grpc::ChannelCredentials> creds;
-  if (config.tls_cert_file.empty() != config.tls_key_file.empty()) {
+absl::Status ChannelConfig::Validate() const {
+  if (target.empty()) return absl::InvalidArgumentError("empty target address");
+  if (tls_cert_file.empty() != tls_key_file.empty()) {
     return absl::InvalidArgumentError("a client certificate needs both --tls_cert and --tls_key");
   }
-  if (!config.tls_cert_file.empty() && config.tls_ca_file.empty()) {
+  if (!tls_cert_file.empty() && tls_ca_file.empty()) {
     return absl::InvalidArgumentError(
         "a client certificate (--tls_cert) needs TLS to the server (--tls_ca)");
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config) {
+  RETURN_IF_ERROR(config.Validate());
+  std::shared_ptr<grpc::ChannelCredentials> creds;
   if (!config.tls_ca_file.empty()) {
     grpc::SslCredentialsOptions opts;
     ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_ca_file));

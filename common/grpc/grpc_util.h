@@ -68,10 +68,12 @@ struct ChannelConfig {
   int max_message_bytes = 16 << 20;
   absl::Duration keepalive_time = absl::Seconds(20);
   absl::Duration keepalive_timeout = absl::Seconds(10);
+  // InvalidArgument for an empty target, a half-given client certificate or one without
+  // tls_ca_file.
+  absl::Status Validate() const;
 };
 
-// InvalidArgument for a half-given client certificate or one without tls_ca_file; NotFound for an
-// unreadable PEM file.
+// Validate(), then the channel; NotFound for an unreadable PEM file.
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config);
 
 // Adds the bearer token (if any) and, when `deadline` is finite, a deadline from now.

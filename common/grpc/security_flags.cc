@@ -41,10 +41,8 @@ absl::StatusOr<ChannelConfig> ChannelFromFlags(const std::string& target) {
   if (!c.tls_ca_file.empty()) {
     c.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
     c.tls_key_file = absl::GetFlag(FLAGS_tls_key);
-    if (c.tls_cert_file.empty() != c.tls_key_file.empty()) {
-      return absl::InvalidArgumentError("a client certificate needs both --tls_cert and --tls_key");
-    }
   }
+  RETURN_IF_ERROR(c.Validate());
   return c;
 }
 

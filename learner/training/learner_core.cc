@@ -11,9 +11,6 @@ namespace mpdqn::learner {
 absl::Status LearnerCoreConfig::Validate() const {
   RETURN_IF_ERROR(agent.Validate());
   RETURN_IF_ERROR(replay.Validate());
-  if (!(updates_per_transition > 0.0)) {
-    return absl::InvalidArgumentError("updates_per_transition must be positive");
-  }
   if (initial_memory_threshold < 0) {
     return absl::InvalidArgumentError("initial_memory_threshold must be >= 0");
   }

@@ -1,6 +1,5 @@
 #include "learner/training/preset.h"
 
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "common/nets/network_options.h"
 #include "common/status.h"
@@ -12,27 +11,24 @@ namespace {
 // The longest episode a spec may announce (the replay sizes per-episode buffers from it).
 constexpr int64_t kMaxEpisodeSteps = 10'000'000;
 
+absl::Status ReadDomain(OptionReader& r, std::string* domain, OptionMap* domain_options) {
+  ASSIGN_OR_RETURN(*domain, r.String("domain", "platform"));
+  *domain_options = r.Prefixed("domain.");
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status PresetDomainFrom(const OptionMap& options, std::string* domain,
                               OptionMap* domain_options) {
   OptionReader r(options);
-  ASSIGN_OR_RETURN(*domain, r.String("domain", "platform"));
-  domain_options->clear();
-  for (const auto& [key, value] : options) {
-    if (absl::StartsWith(key, "domain.")) (*domain_options)[key.substr(7)] = value;
-  }
-  return absl::OkStatus();
+  return ReadDomain(r, domain, domain_options);
 }
 
 absl::StatusOr<Preset> PresetFrom(const OptionMap& options, const v1::DomainSpec& spec) {
   OptionReader r(options);
   Preset t;
-  RETURN_IF_ERROR(PresetDomainFrom(options, &t.domain, &t.domain_options));
-  r.String("domain", "").IgnoreError();  // mark as used
-  for (const auto& [key, value] : options) {
-    if (absl::StartsWith(key, "domain.")) r.String(key, "").IgnoreError();
-  }
+  RETURN_IF_ERROR(ReadDomain(r, &t.domain, &t.domain_options));
   ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
   t.episodes = episodes;
   ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
