@@ -93,7 +93,7 @@ case $cmd in
     envs=$(IFS=,; echo "${targets[*]}")
     "$build/learner/service/mpdqn-learner" --config="$config" --set="$set" --port=0 \
       --env_server="${targets[0]}" \
-      --port_file="$run_dir/learner.port" --checkpoint_dir="$run_dir/checkpoints" \
+      --port_file="$run_dir/learner.port" --checkpoint_dir="$run_dir/checkpoints" --resume_if_any \
       --metrics="$run_dir/learner_metrics.jsonl" "${sec[@]}" >"$run_dir/logs/learner.log" 2>&1 &
     echo $! >"$run_dir/learner.pid"
     wait_port "$run_dir/learner.port" $! learner

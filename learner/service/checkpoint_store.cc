@@ -30,7 +30,7 @@ struct Entry {
 };
 
 // Newest first.
-std::vector<Entry> List(const std::string& dir) {
+std::vector<Entry> ListEntries(const std::string& dir) {
   std::vector<Entry> all;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -65,7 +65,7 @@ absl::StatusOr<std::string> CheckpointStore::Write(
   fs::rename(meta + ".tmp", meta, ec);
   if (!ec) fs::rename(tmp, path, ec);
   if (ec) return absl::InternalError(absl::StrCat("renaming checkpoint: ", ec.message()));
-  const std::vector<Entry> all = List(dir_);
+  const std::vector<Entry> all = ListEntries(dir_);
   for (size_t i = static_cast<size_t>(std::max(keep_, 1)); i < all.size(); ++i) {
     fs::remove(all[i].path, ec);
     fs::remove(all[i].path.string() + ".meta", ec);
@@ -73,16 +73,24 @@ absl::StatusOr<std::string> CheckpointStore::Write(
   return path;
 }
 
+std::vector<StoredCheckpoint> CheckpointStore::List() const {
+  std::vector<StoredCheckpoint> out;
+  for (const Entry& e : ListEntries(dir_)) {
+    StoredCheckpoint c;
+    c.path = e.path.string();
+    c.updates = e.updates;
+    std::ifstream meta(c.path + ".meta");
+    std::string key, value;
+    while (meta >> key >> value) c.metadata[key] = value;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 absl::StatusOr<StoredCheckpoint> CheckpointStore::Newest() const {
-  const std::vector<Entry> all = List(dir_);
+  std::vector<StoredCheckpoint> all = List();
   if (all.empty()) return absl::NotFoundError(absl::StrCat("no checkpoint in '", dir_, "'"));
-  StoredCheckpoint c;
-  c.path = all.front().path.string();
-  c.updates = all.front().updates;
-  std::ifstream meta(c.path + ".meta");
-  std::string key, value;
-  while (meta >> key >> value) c.metadata[key] = value;
-  return c;
+  return std::move(all.front());
 }
 
 }  // namespace mpdqn::learner

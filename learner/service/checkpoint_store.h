@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 
@@ -32,6 +33,8 @@ class CheckpointStore {
                                     const std::map<std::string, std::string>& metadata);
   // The newest checkpoint; NotFound if the directory holds none.
   absl::StatusOr<StoredCheckpoint> Newest() const;
+  // Every checkpoint kept, newest first, with its metadata.
+  std::vector<StoredCheckpoint> List() const;
   const std::string& dir() const { return dir_; }
 
  private:

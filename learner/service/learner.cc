@@ -4,9 +4,12 @@
 #include <fstream>
 #include <numeric>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "common/status.h"
 #include "common/wire/episode_wire.h"
 #include "spdlog/spdlog.h"
@@ -47,6 +50,7 @@ Learner::Learner(const LearnerConfig& config, torch::Device device)
 Learner::~Learner() { Stop(); }
 
 void Learner::Start() {
+  if (!opened_) MPDQN_CHECK_OK(StartFresh());
   update_thread_ = std::thread([this] { UpdateLoop(); });
 }
 
@@ -59,6 +63,14 @@ void Learner::Stop() {
 }
 
 int64_t Learner::updates() { return figures_.updates.load(); }
+
+int64_t Learner::RunOwedUpdates(int64_t max) {
+  MPDQN_CHECK(!update_thread_.joinable());  // not on a started Learner
+  absl::MutexLock lock(&core_mu_);
+  const int64_t ran = core_->RunOwedUpdates(max);
+  RefreshFigures();
+  return ran;
+}
 
 void Learner::RefreshFigures() {
   figures_.updates = core_->updates();
@@ -121,9 +133,10 @@ void Learner::CountError(const std::string& kind) {
 }
 
 absl::Status Learner::Submit(const std::string& actor_id,
-                             const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
-                             bool evaluation, absl::Duration max_wait, uint64_t stream_id,
-                             uint64_t sequence) {
+                             const v1::SubmitEpisodesRequest& request, absl::Duration max_wait) {
+  const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data = request.episodes();
+  const bool evaluation = request.evaluation();
+  const uint64_t stream_id = request.stream_id(), sequence = request.sequence();
   if (actor_id.size() > kMaxActorIdBytes) {
     CountError("bad_actor_id");
     return absl::InvalidArgumentError(
@@ -160,52 +173,84 @@ absl::Status Learner::Submit(const std::string& actor_id,
     return absl::ResourceExhaustedError(
         absl::StrCat("the learner tracks at most ", kMaxActors, " actor ids"));
   }
-  if (!evaluation) {
-    ++waiting_submissions_;
-    absl::MutexLock lock(&core_mu_);
-    --waiting_submissions_;
-    auto caught_up = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
-      return stopping_ || core_->CanInsert();
-    };
-    if (!core_mu_.AwaitWithTimeout(absl::Condition(&caught_up), max_wait)) {
-      return absl::DeadlineExceededError("learner is behind on updates; resubmit later");
+  if (evaluation) {
+    absl::MutexLock lock(&stats_mu_);
+    ActorInfo& a = actors_[actor_id];
+    a.last_seen = absl::Now();
+    a.evaluation = true;
+    for (int i = 0; i < data.size(); ++i) {
+      a.episodes += 1;
+      a.steps += episodes[i].length();
+      a.last_version = data[i].policy_version();
+      ++eval_episodes_;
+      recent_eval_.Add(episodes[i].undiscounted_return(), data[i].goal_scored(),
+                       episodes[i].length());
     }
-    if (stopping_) return absl::UnavailableError("learner is shutting down");
-    if (stream_id != 0) {
-      auto& [known_stream, known_sequence] = accepted_sequence_[actor_id];
-      if (known_stream == stream_id && sequence <= known_sequence) {
-        spdlog::debug("{}: request {} was stored before (resent after a reconnect)", actor_id,
-                      sequence);
-        return absl::OkStatus();  // accepted before; its acknowledgement was lost
-      }
-    }
-    for (const CheckedEpisode& episode : checked) core_->Insert(episode);  // all or none
-    if (stream_id != 0) accepted_sequence_[actor_id] = {stream_id, sequence};
-    RefreshFigures();
-    int64_t steps = 0;
-    for (const Episode& episode : episodes) steps += episode.length();
-    global_episodes_ += static_cast<uint64_t>(episodes.size());
-    episodes_rate_.Add(episodes.size());
-    steps_rate_.Add(static_cast<uint64_t>(steps));
+    return absl::OkStatus();
   }
+  ++waiting_submissions_;
+  absl::MutexLock lock(&core_mu_);
+  --waiting_submissions_;
+  auto caught_up = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) {
+    return stopping_ || core_->CanInsert();
+  };
+  if (!core_mu_.AwaitWithTimeout(absl::Condition(&caught_up), max_wait)) {
+    return absl::DeadlineExceededError("learner is behind on updates; resubmit later");
+  }
+  if (stopping_) return absl::UnavailableError("learner is shutting down");
+  if (stream_id != 0) {
+    auto it = accepted_sequence_.find(actor_id);
+    if (it != accepted_sequence_.end() && it->second.first == stream_id &&
+        sequence <= it->second.second) {
+      spdlog::debug("{}: request {} was stored before (resent after a reconnect)", actor_id,
+                    sequence);
+      return absl::OkStatus();  // accepted before; its acknowledgement was lost
+    }
+  }
+  if (journal_) {
+    absl::Status written;
+    if (request.actor_id() == actor_id) {
+      written = journal_->Append(request);
+    } else {  // a client that sent no actor id: the journal keeps the id it was counted under
+      v1::SubmitEpisodesRequest named = request;
+      named.set_actor_id(actor_id);
+      written = journal_->Append(named);
+    }
+    if (!written.ok()) {
+      CountError("journal");
+      spdlog::error("{}", written.ToString());
+      return absl::UnavailableError(
+          absl::StrCat("the learner could not journal the request (not stored): ",
+                       written.message()));
+    }
+  }
+  for (const CheckedEpisode& episode : checked) core_->Insert(episode);  // all or none
+  if (stream_id != 0) accepted_sequence_[actor_id] = {stream_id, sequence};
+  RefreshFigures();
+  CountStored(actor_id, request, episodes);
+  return absl::OkStatus();
+}
+
+void Learner::CountStored(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
+                          const std::vector<Episode>& episodes) {
+  int64_t steps = 0;
+  for (const Episode& episode : episodes) steps += episode.length();
+  global_episodes_ += static_cast<uint64_t>(episodes.size());
+  episodes_rate_.Add(episodes.size());
+  steps_rate_.Add(static_cast<uint64_t>(steps));
   absl::MutexLock lock(&stats_mu_);
   ActorInfo& a = actors_[actor_id];
   a.last_seen = absl::Now();
-  a.evaluation = evaluation;
-  for (int i = 0; i < data.size(); ++i) {
+  a.evaluation = false;
+  for (size_t i = 0; i < episodes.size(); ++i) {
     const Episode& episode = episodes[i];
     a.episodes += 1;
     a.steps += episode.length();
-    a.last_version = data[i].policy_version();
-    if (evaluation) {
-      ++eval_episodes_;
-      recent_eval_.Add(episode.undiscounted_return(), data[i].goal_scored(), episode.length());
-    } else {
-      steps_received_ += episode.length();
-      recent_train_.Add(episode.undiscounted_return(), data[i].goal_scored(), episode.length());
-    }
+    a.last_version = request.episodes(static_cast<int>(i)).policy_version();
+    steps_received_ += episode.length();
+    recent_train_.Add(episode.undiscounted_return(), request.episodes(static_cast<int>(i)).goal_scored(),
+                      episode.length());
   }
-  return absl::OkStatus();
 }
 
 std::shared_ptr<const PolicySnapshot> Learner::WaitForPolicy(uint64_t known_version,
@@ -278,26 +323,150 @@ absl::StatusOr<std::string> Learner::WriteCheckpoint() {
     return absl::FailedPreconditionError("no --checkpoint_dir configured");
   }
   absl::MutexLock lock(&core_mu_);
-  // The global episode count (it drives ε) goes beside the checkpoint.
-  return checkpoints_.Write(
-      core_->updates(), [&](const std::string& tmp) { return core_->agent().Save(tmp); },
-      {{"global_episodes", absl::StrCat(global_episodes())}});
+  // Beside the weights: the counts (the global episode count drives ε), the journal position
+  // they include, and each actor's last accepted (stream, sequence) for the duplicate check.
+  std::map<std::string, std::string> metadata = {
+      {"global_episodes", absl::StrCat(global_episodes())}};
+  {
+    absl::MutexLock stats(&stats_mu_);
+    metadata["steps_received"] = absl::StrCat(steps_received_);
+  }
+  if (journal_) metadata["journal_records"] = absl::StrCat(journal_->next_index());
+  for (const auto& [actor, sequence] : accepted_sequence_) {
+    metadata["sequence." + absl::BytesToHexString(actor)] =
+        absl::StrCat(sequence.first, ":", sequence.second);
+  }
+  ASSIGN_OR_RETURN(std::string path,
+                   checkpoints_.Write(core_->updates(),
+                                      [&](const std::string& tmp) {
+                                        return core_->agent().Save(tmp);
+                                      },
+                                      metadata));
+  if (journal_) {
+    // Records every kept checkpoint counts are needed no more.
+    uint64_t needed = journal_->next_index();
+    for (const StoredCheckpoint& c : checkpoints_.List()) {
+      uint64_t records = 0;
+      auto it = c.metadata.find("journal_records");
+      if (it == c.metadata.end() || !absl::SimpleAtoi(it->second, &records)) records = 0;
+      needed = std::min(needed, records);
+    }
+    journal_->DropBefore(needed);
+  }
+  return path;
+}
+
+absl::Status Learner::StartFresh() {
+  opened_ = true;
+  if (config_.checkpoint_dir.empty()) return absl::OkStatus();
+  if (auto newest = checkpoints_.Newest(); newest.ok()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "--checkpoint_dir ", config_.checkpoint_dir, " holds an earlier run's checkpoints (",
+        newest->path, "): pass --resume (or --resume_if_any) to go on with it, or choose "
+        "another directory"));
+  }
+  if (!config_.journal) return absl::OkStatus();
+  absl::MutexLock lock(&core_mu_);
+  ASSIGN_OR_RETURN(journal_, EpisodeJournal::Open(config_.checkpoint_dir + "/journal",
+                                                  config_.journal_fsync, nullptr));
+  if (journal_->next_index() > 0) {
+    const uint64_t records = journal_->next_index();
+    journal_.reset();
+    return absl::FailedPreconditionError(absl::StrCat(
+        "--checkpoint_dir ", config_.checkpoint_dir, " holds an earlier run's episode journal (",
+        records, " requests): pass --resume (or --resume_if_any) to go on with it, or choose "
+        "another directory"));
+  }
+  return absl::OkStatus();
 }
 
 absl::Status Learner::Resume() {
-  ASSIGN_OR_RETURN(StoredCheckpoint newest, checkpoints_.Newest());
+  opened_ = true;
+  absl::StatusOr<StoredCheckpoint> newest = checkpoints_.Newest();
+  if (!newest.ok() && !absl::IsNotFound(newest.status())) return newest.status();
   absl::MutexLock lock(&core_mu_);
-  RETURN_IF_ERROR(core_->agent().Load(newest.path));
-  core_->RestartRateLimit();
-  RefreshFigures();
-  uint64_t episodes = 0;
-  if (auto it = newest.metadata.find("global_episodes");
-      it != newest.metadata.end() && absl::SimpleAtoi(it->second, &episodes)) {
-    global_episodes_ = episodes;
+  uint64_t counted = 0;  // journal records the checkpoint's counts include
+  if (newest.ok()) {
+    RETURN_IF_ERROR(core_->agent().Load(newest->path));
+    core_->RestartRateLimit();
+    const auto& meta = newest->metadata;
+    uint64_t value = 0;
+    for (const auto& [key, text] : meta) {
+      absl::string_view name = key;
+      if (!absl::ConsumePrefix(&name, "sequence.")) continue;
+      std::pair<absl::string_view, absl::string_view> parts = absl::StrSplit(text, ':');
+      uint64_t stream = 0, sequence = 0;
+      if (absl::SimpleAtoi(parts.first, &stream) && absl::SimpleAtoi(parts.second, &sequence)) {
+        accepted_sequence_[absl::HexStringToBytes(name)] = {stream, sequence};
+      }
+    }
+    if (auto it = meta.find("global_episodes");
+        it != meta.end() && absl::SimpleAtoi(it->second, &value)) {
+      global_episodes_ = value;
+    }
+    if (auto it = meta.find("steps_received");
+        it != meta.end() && absl::SimpleAtoi(it->second, &value)) {
+      absl::MutexLock stats(&stats_mu_);
+      steps_received_ = value;
+    }
+    if (auto it = meta.find("journal_records"); it != meta.end()) {
+      if (!absl::SimpleAtoi(it->second, &counted)) {
+        return absl::DataLossError(absl::StrCat(newest->path, ".meta: bad journal_records"));
+      }
+    }
   }
+  uint64_t replayed_records = 0, replayed_episodes = 0;
+  bool any_record = false;
+  if (config_.journal && !config_.checkpoint_dir.empty()) {
+    auto visit = [&](uint64_t index, const v1::SubmitEpisodesRequest& r)
+                     ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_) -> absl::Status {
+      if (!any_record && index > counted) {
+        return absl::DataLossError(absl::StrCat(
+            "the episode journal begins at request ", index, " but the checkpoint (",
+            newest.ok() ? newest->path : std::string("none"), ") counts only ", counted));
+      }
+      any_record = true;
+      if (r.stream_id() != 0) accepted_sequence_[r.actor_id()] = {r.stream_id(), r.sequence()};
+      if (index < counted) return absl::OkStatus();
+      // Stored again exactly as when it arrived: checked against this learner's domain (a
+      // journal from another preset is refused), inserted, counted.
+      std::vector<Episode> episodes;
+      for (const v1::EpisodeData& d : r.episodes()) episodes.push_back(EpisodeFromProto(d));
+      std::vector<CheckedEpisode> checked;  // views of `episodes`
+      for (size_t i = 0; i < episodes.size(); ++i) {
+        std::string kind;
+        auto c = checker_->Check(episodes[i], &kind);
+        if (!c.ok()) {
+          return absl::DataLossError(absl::StrCat("episode journal request ", index, " episode ",
+                                                  i, ": ", c.status().message(),
+                                                  " (written by another preset?)"));
+        }
+        checked.push_back(*c);
+      }
+      for (const CheckedEpisode& e : checked) core_->Insert(e);
+      CountStored(r.actor_id(), r, episodes);
+      ++replayed_records;
+      replayed_episodes += episodes.size();
+      return absl::OkStatus();
+    };
+    ASSIGN_OR_RETURN(journal_, EpisodeJournal::Open(config_.checkpoint_dir + "/journal",
+                                                    config_.journal_fsync, visit));
+    if (journal_->next_index() < counted) {
+      return absl::DataLossError(absl::StrCat("the checkpoint ", newest->path, " counts ",
+                                              counted, " journal requests but the journal holds ",
+                                              journal_->next_index()));
+    }
+  }
+  if (!newest.ok() && !any_record) {
+    return absl::NotFoundError(
+        absl::StrCat("no checkpoint and no journal in '", config_.checkpoint_dir, "'"));
+  }
+  RefreshFigures();
   Publish();
-  spdlog::info("resumed from {} at {} updates, {} episodes", newest.path, core_->updates(),
-               global_episodes_.load());
+  spdlog::info("resumed from {} at {} updates; {} requests ({} episodes) accepted after it stored "
+               "again from the journal; {} episodes in all",
+               newest.ok() ? newest->path : std::string("the journal alone"), core_->updates(),
+               replayed_records, replayed_episodes, global_episodes_.load());
   return absl::OkStatus();
 }
 

@@ -18,6 +18,7 @@
 #include "common/episode_window.h"
 #include "common/rate_meter.h"
 #include "learner/service/checkpoint_store.h"
+#include "learner/service/episode_journal.h"
 #include "learner/training/learner_core.h"
 #include "mpdqn/v1/learner_service.pb.h"
 
@@ -33,6 +34,12 @@ struct LearnerConfig {
   std::string checkpoint_dir;      // empty = no checkpoints
   int64_t checkpoint_every = 0;    // updates between periodic checkpoints (0 = off)
   int keep_checkpoints = 3;
+  // With a checkpoint_dir: every accepted training request is appended to an EpisodeJournal
+  // (<checkpoint_dir>/journal) before it is acknowledged; Resume stores again the records the
+  // newest checkpoint does not count. journal_fsync: fdatasync each record (survives the
+  // machine, not only the process).
+  bool journal = true;
+  bool journal_fsync = false;
   absl::Status Validate() const;
 };
 
@@ -47,10 +54,22 @@ class Learner {
   Learner(const LearnerConfig& config, torch::Device device);
   ~Learner();  // stops the update thread
 
-  // Restores the newest checkpoint in config.checkpoint_dir (NotFound if there is none).
+  // One of these two before Start. Resume restores the newest checkpoint in
+  // config.checkpoint_dir and then stores again, from the journal, every training request
+  // accepted after that checkpoint was written (counted, deduplicated and inserted as when they
+  // arrived); NotFound if the directory holds neither a checkpoint nor a journal record.
+  // StartFresh refuses (FailedPrecondition) a directory that holds a previous run's.
   absl::Status Resume();
+  absl::Status StartFresh();
   void Start();
   void Stop();
+  // Runs up to `max` owed updates in the calling thread, for a Learner that was not Start()ed
+  // (the fuzz target); returns how many ran.
+  int64_t RunOwedUpdates(int64_t max);
+  // The last update's figures (q_loss, actor_objective), as GetStatus reports them.
+  std::pair<double, double> last_losses() const {
+    return {figures_.q_loss.load(), figures_.actor_objective.load()};
+  }
 
   // Validates and stores (or, for evaluation, scores) the episodes of one request (1 to
   // kMaxEpisodesPerRequest), all or none: one invalid episode rejects them all. Waits up to
@@ -62,10 +81,10 @@ class Learner {
   static constexpr int kMaxEpisodesPerRequest = 4096;
   static constexpr size_t kMaxActorIdBytes = 128;
   static constexpr size_t kMaxActors = 4096;  // distinct actor ids tracked in status
-  absl::Status Submit(const std::string& actor_id,
-                      const google::protobuf::RepeatedPtrField<v1::EpisodeData>& episodes,
-                      bool evaluation, absl::Duration max_wait, uint64_t stream_id = 0,
-                      uint64_t sequence = 0);
+  // A training request is appended to the journal (when there is one) before it is stored;
+  // if that fails it is refused (Unavailable: the actor resends it).
+  absl::Status Submit(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
+                      absl::Duration max_wait);
   // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
   std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
                                                       absl::Duration max_wait);
@@ -74,7 +93,9 @@ class Learner {
   double epsilon() const { return config_.epsilon.Value(global_episodes()); }
   void FillStatus(v1::LearnerStatusResponse* out);
   void CountError(const std::string& kind);
-  // Writes checkpoint-<updates>.pt through the CheckpointStore (atomic, newest N kept).
+  // Writes checkpoint-<updates>.pt through the CheckpointStore (atomic, newest N kept), with
+  // the episode counts, the journal position and the last accepted sequence of every actor;
+  // then drops the journal files that no kept checkpoint needs.
   absl::StatusOr<std::string> WriteCheckpoint();
   int64_t updates();
 
@@ -83,6 +104,9 @@ class Learner {
   void Publish() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
   // Copies the figures GetStatus reports, so status calls never wait for an update.
   void RefreshFigures() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
+  // Counts one stored training request in the status figures.
+  void CountStored(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
+                   const std::vector<Episode>& episodes);
 
   const LearnerConfig config_;
   const torch::Device device_;
@@ -106,6 +130,8 @@ class Learner {
   // Per actor id: the stream id and highest sequence of its last accepted training episode.
   std::map<std::string, std::pair<uint64_t, uint64_t>> accepted_sequence_
       ABSL_GUARDED_BY(core_mu_);
+  std::unique_ptr<EpisodeJournal> journal_ ABSL_GUARDED_BY(core_mu_);
+  bool opened_ = false;  // Resume or StartFresh ran
   struct Figures {
     std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};
     std::atomic<double> samples_per_insert{0}, q_loss{0}, actor_objective{0};

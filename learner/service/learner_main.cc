@@ -1,6 +1,6 @@
 // mpdqn-learner: the learner process — replay, updates (GPU when asked and present), weight
 // push, status, checkpoints. Actors connect to it (mpdqn-actor).
-//   mpdqn-learner --config deploy/configs/platform_mpdqn.conf --env_server 127.0.0.1:50051 \
+//   mpdqn-learner --config deploy/configs/platform_mpdqn.conf --env_server 127.0.0.1:50051
 //       --port 50061 --checkpoint_dir runs/x/checkpoints [--resume]
 #include <fstream>
 
@@ -39,6 +39,13 @@ ABSL_FLAG(bool, resume, false, "Start from the newest checkpoint in --checkpoint
 ABSL_FLAG(bool, resume_if_any, false,
           "Like --resume, but start fresh when --checkpoint_dir holds no checkpoint yet (for "
           "restarted pods and requeued jobs).");
+ABSL_FLAG(bool, journal, true,
+          "With --checkpoint_dir: append every accepted training request to an episode journal "
+          "(<checkpoint_dir>/journal) before acknowledging it, so that --resume after a crash "
+          "loses no acknowledged episode.");
+ABSL_FLAG(bool, journal_fsync, false,
+          "fdatasync each journal record before the acknowledgement (survives a machine crash, "
+          "not only a killed process; slower).");
 ABSL_FLAG(int64_t, publish_every, 50, "Updates between published policy versions.");
 ABSL_FLAG(int64_t, max_update_backlog, 2000, "Delay acknowledgements while more updates are owed.");
 ABSL_FLAG(int, max_message_bytes, 16 << 20,
@@ -128,6 +135,8 @@ absl::Status Run() {
   config.checkpoint_dir = absl::GetFlag(FLAGS_checkpoint_dir);
   config.checkpoint_every = absl::GetFlag(FLAGS_checkpoint_every);
   config.keep_checkpoints = absl::GetFlag(FLAGS_keep_checkpoints);
+  config.journal = absl::GetFlag(FLAGS_journal);
+  config.journal_fsync = absl::GetFlag(FLAGS_journal_fsync);
   RETURN_IF_ERROR(config.Validate());
   learner::Learner learner(config, device);
   if (absl::GetFlag(FLAGS_resume) || absl::GetFlag(FLAGS_resume_if_any)) {
@@ -135,9 +144,12 @@ absl::Status Run() {
     absl::Status resumed = learner.Resume();
     if (absl::IsNotFound(resumed) && !absl::GetFlag(FLAGS_resume)) {
       spdlog::info("no checkpoint in {} yet: starting fresh", config.checkpoint_dir);
+      RETURN_IF_ERROR(learner.StartFresh());
     } else {
       RETURN_IF_ERROR(resumed);
     }
+  } else {
+    RETURN_IF_ERROR(learner.StartFresh());
   }
 
   learner::LearnerServiceImpl service(&learner, server.auth_token);

@@ -134,7 +134,7 @@ TEST_F(CheckpointStoreTest, AFailedSaveLeavesTheEarlierCheckpoints) {
   auto failed = store.Write(
       20,
       [&](const std::string& t) {
-        SaveText(t, "half");
+        (void)SaveText(t, "half");
         return absl::InternalError("disk full");
       },
       {});

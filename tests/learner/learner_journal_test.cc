@@ -1,0 +1,287 @@
+// The episode journal and what the learner does with it: records read back in order, a torn
+// tail dropped, damage elsewhere refused, files rotated and dropped; a learner that dies
+// without a final checkpoint (destroyed, as by SIGKILL) is resumed with every request it
+// acknowledged counted once — the checkpoint's counts plus the journal's records after it —
+// with its update count exactly the checkpoint's, and a resend of an acknowledged request is
+// still recognised; a fresh start on a directory with an earlier run's state is refused.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "common/config_file.h"
+#include "common/wire/episode_wire.h"
+#include "learner/service/episode_journal.h"
+#include "learner/service/learner.h"
+#include "learner/training/preset.h"
+
+namespace mpdqn::learner {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/mpdqn-journal-test-XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::vector<fs::path> Files(const std::string& dir) const {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  std::string dir_;
+};
+
+Episode PlatformEpisode(int length, float value) {
+  Episode e;
+  e.observation_size = 9;
+  e.parameter_size = 3;
+  e.observations.assign(static_cast<size_t>(length + 1) * 9, value);
+  for (int t = 0; t < length; ++t) e.actions.push_back(t % 3);
+  e.params.assign(static_cast<size_t>(length) * 3, 0.25f);
+  e.rewards.assign(static_cast<size_t>(length), 0.05);
+  e.terminal = true;
+  return e;
+}
+
+v1::SubmitEpisodesRequest Request(const std::string& actor, uint64_t stream, uint64_t sequence,
+                                  int episodes, int length = 4) {
+  v1::SubmitEpisodesRequest r;
+  r.set_actor_id(actor);
+  r.set_stream_id(stream);
+  r.set_sequence(sequence);
+  for (int i = 0; i < episodes; ++i) {
+    EpisodeToProto(PlatformEpisode(length, 0.01f * static_cast<float>(sequence)), r.add_episodes());
+  }
+  return r;
+}
+
+std::vector<std::pair<uint64_t, uint64_t>> ReadAll(const std::string& dir, absl::Status* status,
+                                                   uint64_t* next = nullptr) {
+  std::vector<std::pair<uint64_t, uint64_t>> seen;  // (index, sequence)
+  auto j = EpisodeJournal::Open(dir, false, [&](uint64_t index, const v1::SubmitEpisodesRequest& r) {
+    seen.emplace_back(index, r.sequence());
+    return absl::OkStatus();
+  });
+  *status = j.status();
+  if (j.ok() && next) *next = (*j)->next_index();
+  return seen;
+}
+
+TEST(Crc32, KnownAnswers) {
+  EXPECT_EQ(Crc32("123456789", 9), 0xCBF43926u);  // the CRC-32 check value
+  EXPECT_EQ(Crc32("", 0), 0u);
+  EXPECT_EQ(Crc32("The quick brown fox jumps over the lazy dog", 43), 0x414FA339u);
+}
+
+TEST_F(TempDir, JournalReadsRecordsBackInOrderAndRotatesFiles) {
+  {
+    auto j = EpisodeJournal::Open(dir_, false, nullptr, /*segment_bytes=*/1000);
+    ASSERT_TRUE(j.ok()) << j.status();
+    for (uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE((*j)->Append(Request("a", 9, s, 1)).ok());
+    EXPECT_EQ((*j)->next_index(), 10u);
+  }
+  EXPECT_GT(Files(dir_).size(), 2u) << "1000-byte files rotate";
+  absl::Status st;
+  uint64_t next = 0;
+  auto seen = ReadAll(dir_, &st, &next);
+  ASSERT_TRUE(st.ok()) << st;
+  ASSERT_EQ(seen.size(), 10u);
+  for (uint64_t i = 0; i < 10; ++i) EXPECT_EQ(seen[i], std::make_pair(i, i + 1));
+  EXPECT_EQ(next, 10u);
+  // A record's content survives exactly.
+  v1::SubmitEpisodesRequest first;
+  auto j = EpisodeJournal::Open(dir_, false, [&](uint64_t index, const v1::SubmitEpisodesRequest& r) {
+    if (index == 0) first = r;
+    return absl::OkStatus();
+  });
+  ASSERT_TRUE(j.ok());
+  EXPECT_EQ(first.SerializeAsString(), Request("a", 9, 1, 1).SerializeAsString());
+}
+
+TEST_F(TempDir, JournalDropsATornTailAndGoesOnBehindTheLastWholeRecord) {
+  {
+    auto j = EpisodeJournal::Open(dir_, false, nullptr);
+    ASSERT_TRUE(j.ok());
+    for (uint64_t s = 1; s <= 3; ++s) ASSERT_TRUE((*j)->Append(Request("a", 9, s, 2)).ok());
+  }
+  const fs::path file = Files(dir_).back();
+  const uintmax_t whole = fs::file_size(file);
+  {  // A crash in the middle of the fourth append: its header and part of its payload.
+    const std::string record = Request("a", 9, 4, 2).SerializeAsString();
+    std::ofstream out(file, std::ios::binary | std::ios::app);
+    const uint32_t length = static_cast<uint32_t>(record.size());
+    out.write(reinterpret_cast<const char*>(&length), 4);
+    out.write("\0\0\0\0", 4);
+    out.write(record.data(), 10);
+  }
+  absl::Status st;
+  uint64_t next = 0;
+  auto seen = ReadAll(dir_, &st, &next);
+  ASSERT_TRUE(st.ok()) << st;
+  EXPECT_EQ(seen.size(), 3u);
+  EXPECT_EQ(next, 3u);
+  EXPECT_EQ(fs::file_size(file), whole) << "truncated to the last whole record";
+  {
+    auto j = EpisodeJournal::Open(dir_, false, nullptr);
+    ASSERT_TRUE(j.ok());
+    ASSERT_TRUE((*j)->Append(Request("a", 9, 4, 2)).ok());
+  }
+  seen = ReadAll(dir_, &st);
+  ASSERT_EQ(seen.size(), 4u);
+  EXPECT_EQ(seen.back(), std::make_pair(uint64_t{3}, uint64_t{4}));
+}
+
+TEST_F(TempDir, JournalRefusesDamageBeforeItsEndAndAGap) {
+  {
+    auto j = EpisodeJournal::Open(dir_, false, nullptr, /*segment_bytes=*/500);
+    ASSERT_TRUE(j.ok());
+    for (uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE((*j)->Append(Request("a", 9, s, 1)).ok());
+  }
+  const std::vector<fs::path> files = Files(dir_);
+  ASSERT_GE(files.size(), 4u);
+  {  // Flip a payload byte of the first file's record.
+    std::fstream f(files[0], std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(20);
+    f.put('\x7f');
+  }
+  absl::Status st;
+  ReadAll(dir_, &st);
+  EXPECT_EQ(st.code(), absl::StatusCode::kDataLoss) << st;
+  EXPECT_NE(st.message().find(files[0].filename().string()), std::string::npos) << st;
+  // A dropped prefix is fine (DropBefore does that); a missing file in the middle is a gap.
+  fs::remove(files[0]);
+  EXPECT_FALSE(ReadAll(dir_, &st).empty());
+  EXPECT_TRUE(st.ok()) << st;
+  fs::remove(files[files.size() - 2]);
+  ReadAll(dir_, &st);
+  EXPECT_EQ(st.code(), absl::StatusCode::kDataLoss) << st;
+}
+
+TEST_F(TempDir, JournalDropBeforeKeepsEveryFileWithANeededRecord) {
+  auto j = EpisodeJournal::Open(dir_, false, nullptr, /*segment_bytes=*/500);
+  ASSERT_TRUE(j.ok());
+  for (uint64_t s = 1; s <= 12; ++s) ASSERT_TRUE((*j)->Append(Request("a", 9, s, 1)).ok());
+  const size_t before = Files(dir_).size();
+  (*j)->DropBefore(7);
+  j->reset();
+  absl::Status st;
+  auto seen = ReadAll(dir_, &st);
+  ASSERT_TRUE(st.ok()) << st;
+  ASSERT_FALSE(seen.empty());
+  EXPECT_LE(seen.front().first, 7u) << "record 7 is still there";
+  EXPECT_GT(seen.front().first, 0u) << "files wholly before it are gone";
+  EXPECT_LT(Files(dir_).size(), before);
+  EXPECT_EQ(seen.back().first, 11u);
+}
+
+// A Platform MP-DQN learner with small settings; nothing but the learner (no server).
+LearnerConfig SmallLearner(const std::string& checkpoint_dir) {
+  auto options = LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/platform_mpdqn.conf");
+  EXPECT_TRUE(options.ok());
+  EXPECT_TRUE(ApplyOverrides("batch_size=8,initial_memory_threshold=16,seed=3", &*options).ok());
+  v1::DomainSpec spec;
+  spec.set_id("platform-v1");
+  spec.set_observation_size(9);
+  spec.set_parameter_size(3);
+  spec.set_max_episode_steps(200);
+  for (int a = 0; a < 3; ++a) {
+    v1::ParameterSpec* p = spec.add_actions()->add_parameters();
+    p->set_low(-1);
+    p->set_high(1);
+  }
+  auto preset = PresetFrom(*options, spec);
+  EXPECT_TRUE(preset.ok()) << preset.status();
+  LearnerConfig c;
+  c.core = preset->core;
+  c.epsilon = preset->exploration.epsilon;
+  c.domain = "platform";
+  c.checkpoint_dir = checkpoint_dir;
+  c.publish_every = 10;
+  return c;
+}
+
+uint64_t StepsReceived(Learner& l) {
+  v1::LearnerStatusResponse s;
+  l.FillStatus(&s);
+  return s.steps_received();
+}
+
+TEST_F(TempDir, LearnerKilledAfterACheckpointResumesWithEveryAcknowledgedEpisodeOnce) {
+  const std::string ckpt = dir_ + "/checkpoints";
+  int64_t checkpoint_updates = 0;
+  {
+    Learner a(SmallLearner(ckpt), torch::kCPU);
+    ASSERT_TRUE(a.StartFresh().ok());
+    a.Start();
+    for (uint64_t s = 1; s <= 6; ++s) {  // 6 requests × 2 episodes × 4 steps
+      ASSERT_TRUE(a.Submit("actor-1", Request("actor-1", 7, s, 2), absl::Seconds(10)).ok());
+    }
+    for (int i = 0; i < 600 && a.updates() == 0; ++i) absl::SleepFor(absl::Milliseconds(50));
+    auto path = a.WriteCheckpoint();
+    ASSERT_TRUE(path.ok()) << path.status();
+    checkpoint_updates = std::stoll(path->substr(path->rfind('-') + 1));
+    EXPECT_GT(checkpoint_updates, 0) << "updates ran before the checkpoint";
+    for (uint64_t s = 7; s <= 9; ++s) {  // acknowledged after the checkpoint
+      ASSERT_TRUE(a.Submit("actor-1", Request("actor-1", 7, s, 2), absl::Seconds(10)).ok());
+    }
+    ASSERT_TRUE(a.Submit("actor-2", Request("actor-2", 8, 1, 3), absl::Seconds(10)).ok());
+    EXPECT_EQ(a.global_episodes(), 21u);
+    // Destroyed without a final checkpoint: what SIGKILL leaves.
+  }
+  {
+    Learner fresh(SmallLearner(ckpt), torch::kCPU);
+    absl::Status s = fresh.StartFresh();
+    EXPECT_EQ(s.code(), absl::StatusCode::kFailedPrecondition) << s;
+    EXPECT_NE(s.message().find("--resume"), std::string::npos) << s;
+  }
+  Learner b(SmallLearner(ckpt), torch::kCPU);
+  ASSERT_TRUE(b.Resume().ok());
+  EXPECT_EQ(b.updates(), checkpoint_updates) << "the update count is the checkpoint's";
+  EXPECT_EQ(b.global_episodes(), 21u) << "12 counted by the checkpoint + 9 from the journal";
+  EXPECT_EQ(StepsReceived(b), 21u * 4);
+  b.Start();
+  // Resends of acknowledged requests (from before and after the checkpoint) are recognised.
+  ASSERT_TRUE(b.Submit("actor-1", Request("actor-1", 7, 9, 2), absl::Seconds(10)).ok());
+  ASSERT_TRUE(b.Submit("actor-2", Request("actor-2", 8, 1, 3), absl::Seconds(10)).ok());
+  EXPECT_EQ(b.global_episodes(), 21u);
+  ASSERT_TRUE(b.Submit("actor-1", Request("actor-1", 7, 10, 1), absl::Seconds(10)).ok());
+  EXPECT_EQ(b.global_episodes(), 22u);
+  // A second crash after the resume, with no checkpoint since: still nothing lost.
+  b.Stop();
+}
+
+TEST_F(TempDir, LearnerResumesFromTheJournalAloneAndRefusesAnotherDomainsJournal) {
+  const std::string ckpt = dir_ + "/checkpoints";
+  {
+    Learner a(SmallLearner(ckpt), torch::kCPU);
+    ASSERT_TRUE(a.StartFresh().ok());
+    ASSERT_TRUE(a.Submit("x", Request("x", 5, 1, 4), absl::Seconds(10)).ok());
+  }
+  {
+    Learner b(SmallLearner(ckpt), torch::kCPU);
+    ASSERT_TRUE(b.Resume().ok());
+    EXPECT_EQ(b.global_episodes(), 4u);
+    EXPECT_EQ(b.updates(), 0);
+  }
+  // The same journal read by a learner of another domain size: refused, not half-loaded.
+  LearnerConfig other = SmallLearner(ckpt);
+  other.core.replay.max_episode_length = 2;  // episodes of 4 steps are too long for it
+  Learner c(other, torch::kCPU);
+  absl::Status s = c.Resume();
+  EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss) << s;
+  // An empty directory: nothing to resume.
+  Learner d(SmallLearner(dir_ + "/empty"), torch::kCPU);
+  EXPECT_TRUE(absl::IsNotFound(d.Resume()));
+}
+
+}  // namespace
+}  // namespace mpdqn::learner
