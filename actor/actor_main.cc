@@ -1,7 +1,7 @@
 // mpdqn-actor: flag parsing and wiring around actor::RunActor (actor/actor_runtime.h), which
 // steps environments of one or more mpdqn-env-servers with a CPU copy of the learner's policy,
 // explores as the paper does, and streams whole episodes to the learner.
-//   mpdqn-actor --config deploy/configs/platform_mpdqn.conf --learner 127.0.0.1:50061 \
+//   mpdqn-actor --config deploy/configs/platform_mpdqn.conf --learner 127.0.0.1:50061
 //       --env_servers 127.0.0.1:50051 --num_envs 8 --seed 11 [--eval]
 #include <atomic>
 #include <fstream>
@@ -36,6 +36,9 @@ ABSL_FLAG(int64_t, max_episodes, 0, "Stop after this many episodes (0 = run unti
 ABSL_FLAG(std::string, summary_file, "", "On exit, write a JSON summary (episodes, steps, ...).");
 ABSL_FLAG(int, status_port, -1, "Serve ActorService.GetStatus on this loopback port (0 = any, -1 = off).");
 ABSL_FLAG(std::string, status_port_file, "", "Write the status port here once serving.");
+ABSL_FLAG(std::string, ack_log, "",
+          "Append one line per request the learner acknowledged (actor stream sequence episodes "
+          "steps): an audit trail of what this actor handed over.");
 ABSL_FLAG(int, submit_window, 4,
           "Requests written to the learner before waiting for their acknowledgements (each "
           "request carries the episodes that ended in one vector step).");
@@ -77,6 +80,7 @@ absl::StatusOr<actor::ActorConfig> ConfigFromFlags() {
     return absl::InvalidArgumentError("--submit_window must be >= 1");
   }
   c.submit_window = static_cast<size_t>(absl::GetFlag(FLAGS_submit_window));
+  c.ack_log = absl::GetFlag(FLAGS_ack_log);
   RETURN_IF_ERROR(c.Validate());
   return c;
 }

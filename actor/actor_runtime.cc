@@ -1,5 +1,6 @@
 #include "actor/actor_runtime.h"
 
+#include <fstream>
 #include <memory>
 
 #include "absl/strings/str_cat.h"
@@ -77,6 +78,10 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
   sink_config.window = config.submit_window;
   sink_config.ack_timeout = config.ack_timeout;
   sink_config.backoff = config.backoff;
+  sink_config.ack_log = config.ack_log;
+  if (!config.ack_log.empty() && !std::ofstream(config.ack_log, std::ios::app)) {
+    return absl::InvalidArgumentError(absl::StrCat("cannot write the ack log '", config.ack_log, "'"));
+  }
   EpisodeSink sink(sink_config, &stop);
   ActorSummary summary;
 

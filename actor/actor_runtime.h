@@ -44,6 +44,7 @@ struct ActorConfig {
   // How long to wait for the learner's acknowledgements at the end (after a stop: stop_flush).
   absl::Duration final_flush = absl::Seconds(120), stop_flush = absl::Seconds(5);
   BackoffConfig backoff;
+  std::string ack_log;  // EpisodeSinkConfig::ack_log
   absl::Status Validate() const;
 };
 

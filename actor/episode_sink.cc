@@ -1,9 +1,13 @@
 #include "actor/episode_sink.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <random>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
 #include "common/wire/status_wire.h"
 #include "spdlog/spdlog.h"
 
@@ -22,9 +26,17 @@ EpisodeSink::EpisodeSink(EpisodeSinkConfig config, const std::atomic<bool>* stop
       stop_(stop),
       window_(std::max<size_t>(1, config_.window)),
       stream_id_(config_.stream_id != 0 ? config_.stream_id : RandomStreamId()),
-      backoff_(std::random_device{}(), stop, config_.backoff) {}
+      backoff_(std::random_device{}(), stop, config_.backoff) {
+  if (!config_.ack_log.empty()) {
+    ack_log_fd_ = ::open(config_.ack_log.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    if (ack_log_fd_ < 0) spdlog::error("cannot open --ack_log {}", config_.ack_log);
+  }
+}
 
-EpisodeSink::~EpisodeSink() { Reset(); }
+EpisodeSink::~EpisodeSink() {
+  Reset();
+  if (ack_log_fd_ >= 0) ::close(ack_log_fd_);
+}
 
 void EpisodeSink::Add(const v1::EpisodeData& episode, int64_t steps) {
   *batch_.request.add_episodes() = episode;
@@ -152,6 +164,14 @@ void EpisodeSink::ReadAcks(Stream* stream) {
       if (response.accepted()) {
         accepted_episodes_ += p.request.episodes_size();
         accepted_steps_ += p.steps;
+        if (ack_log_fd_ >= 0) {
+          const std::string line =
+              absl::StrCat(config_.actor_id, " ", stream_id_, " ", p.request.sequence(), " ",
+                           p.request.episodes_size(), " ", p.steps, "\n");
+          if (::write(ack_log_fd_, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+            spdlog::error("writing --ack_log failed");
+          }
+        }
       } else if (response.error().code() ==
                  static_cast<int>(absl::StatusCode::kDeadlineExceeded)) {
         // Back-pressure timeout: queue it again (a new sequence number, at the end).

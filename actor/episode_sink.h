@@ -38,6 +38,11 @@ struct EpisodeSinkConfig {
   // learner answers within its own back-pressure wait (30 s), so the default is safe.
   absl::Duration ack_timeout = absl::Seconds(90);
   BackoffConfig backoff;
+  // If set: one line per request the learner acknowledged as accepted, appended (and written
+  // to the kernel) as the acknowledgement arrives — "<actor_id> <stream_id> <sequence>
+  // <episodes> <steps>" — an audit trail that survives the actor being killed (the chaos test
+  // checks the learner stored each of these exactly once).
+  std::string ack_log;
 };
 
 class EpisodeSink {
@@ -94,6 +99,7 @@ class EpisodeSink {
   std::thread reader_;
   Pending batch_;  // the request being built (the caller's thread only)
   int64_t streams_opened_ = 0;
+  int ack_log_fd_ = -1;
 
   absl::Mutex mu_;
   uint64_t sequence_ ABSL_GUARDED_BY(mu_) = 0;

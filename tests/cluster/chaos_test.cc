@@ -1,0 +1,314 @@
+// Chaos: while a cluster trains (two env servers, one learner with checkpoints and its episode
+// journal, three actors), a seeded schedule SIGKILLs, SIGSTOPs/SIGCONTs and restarts actors,
+// env servers and the learner (--resume after a SIGKILL or a SIGTERM). Then exact accounting:
+//   * every request an actor saw acknowledged (its --ack_log) is in the learner's journal once,
+//     and no (actor, stream, sequence) is stored twice;
+//   * after every learner restart the update count is the newest checkpoint's and the episode
+//     count is the journal's (the checkpoint's count plus the records after it);
+//   * at the end the learner counts exactly the journal's episodes and steps;
+//   * and training still beats a random policy (greedy evaluation).
+// MPDQN_CHAOS_SECONDS (default 60) sets how long the chaos lasts, MPDQN_CHAOS_SEED (default 1)
+// the schedule; tools/chaos.sh runs it for longer.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "common/grpc/grpc_util.h"
+#include "learner/service/episode_journal.h"
+#include "mpdqn/v1/learner_service.grpc.pb.h"
+#include "tests/testing/process.h"
+
+namespace mpdqn::testing {
+namespace {
+
+const std::string kConfig = std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/platform_mpdqn.conf";
+const std::string kSet = "batch_size=64,initial_memory_threshold=200,epsilon_episodes=300,seed=3";
+
+int EnvInt(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  int x;
+  return v && absl::SimpleAtoi(v, &x) ? x : fallback;
+}
+
+using Key = std::tuple<std::string, uint64_t, uint64_t>;  // actor, stream, sequence
+
+struct JournalContents {
+  std::map<Key, int> times;            // how often each request is stored
+  std::map<Key, int64_t> episodes;     // its episodes
+  int64_t total_episodes = 0, total_steps = 0;
+  absl::Status status;
+};
+
+JournalContents ReadJournal(const std::string& dir) {
+  JournalContents j;
+  j.status = learner::EpisodeJournal::Read(dir, [&](uint64_t, const v1::SubmitEpisodesRequest& r) {
+    const Key key{r.actor_id(), r.stream_id(), r.sequence()};
+    ++j.times[key];
+    j.episodes[key] = r.episodes_size();
+    j.total_episodes += r.episodes_size();
+    for (const auto& e : r.episodes()) j.total_steps += e.actions_size();
+    return absl::OkStatus();
+  });
+  return j;
+}
+
+class ChaosCluster {
+ public:
+  ChaosCluster() : dir_(MakeTempDir("mpdqn-chaos-test-")) {}
+  ~ChaosCluster() {
+    for (auto* p : All()) p->Signal(SIGCONT);  // a stopped child is still reaped by SIGKILL
+  }
+  std::vector<ChildProcess*> All() {
+    std::vector<ChildProcess*> all = {&learner_};
+    for (auto& e : envs_) all.push_back(&e);
+    for (auto& a : actors_) all.push_back(&a);
+    return all;
+  }
+
+  bool StartEnv(int i) {
+    const std::string port_file = absl::StrCat(dir_, "/env", i, ".port");
+    std::remove(port_file.c_str());
+    if (!envs_[i].Start({MPDQN_ENV_SERVER_BIN, absl::StrCat("--port=", env_ports_[i]),
+                         "--port_file=" + port_file},
+                        absl::StrCat(dir_, "/env", i, ".log"))) {
+      return false;
+    }
+    env_ports_[i] = WaitForPortFile(port_file, absl::Seconds(20));
+    return env_ports_[i] > 0;
+  }
+  bool StartLearner(bool resume) {
+    const std::string port_file = dir_ + "/learner.port";
+    std::remove(port_file.c_str());
+    std::vector<std::string> argv = {
+        MPDQN_LEARNER_BIN, "--config=" + kConfig, "--set=" + kSet,
+        absl::StrCat("--port=", learner_port_),
+        absl::StrCat("--env_server=127.0.0.1:", env_ports_[0]), "--port_file=" + port_file,
+        "--checkpoint_dir=" + checkpoints(), "--checkpoint_every=300",
+        // Every journal file is kept, so that the whole run can be audited at the end.
+        "--keep_checkpoints=100000", "--publish_every=20"};
+    if (resume) argv.push_back("--resume_if_any");  // as a restarted pod or requeued job
+    if (!learner_.Start(argv, LearnerLog())) return false;
+    learner_port_ = WaitForPortFile(port_file, absl::Seconds(60));
+    if (learner_port_ == 0) return false;
+    stub_ = v1::LearnerService::NewStub(
+        MakeChannel(ChannelConfig{absl::StrCat("127.0.0.1:", learner_port_)}).value());
+    return true;
+  }
+  bool StartActor(int i, int64_t max_episodes = 0, const std::string& id = "", bool eval = false) {
+    const std::string name = id.empty() ? absl::StrCat("actor-", i) : id;
+    ChildProcess& p = i >= 0 ? actors_[i] : eval_;
+    std::vector<std::string> argv = {
+        MPDQN_ACTOR_BIN, "--config=" + kConfig, "--set=" + kSet,
+        absl::StrCat("--learner=127.0.0.1:", learner_port_),
+        absl::StrCat("--env_servers=127.0.0.1:", env_ports_[0], ",127.0.0.1:", env_ports_[1]),
+        "--num_envs=4", "--actor_id=" + name, absl::StrCat("--seed=", 100 + i + 10 * restarts_++),
+        absl::StrCat("--max_episodes=", max_episodes), "--ack_log=" + dir_ + "/acks.log",
+        "--status_port=-1"};
+    if (eval) {
+      argv.push_back("--eval");
+      argv.push_back("--eval_pause_s=0");
+    }
+    return p.Start(argv, dir_ + "/" + name + ".log");
+  }
+
+  absl::StatusOr<v1::LearnerStatusResponse> Status() {
+    grpc::ClientContext context;
+    PrepareContext(&context, ChannelConfig{}, absl::Seconds(5));
+    v1::LearnerStatusResponse s;
+    grpc::Status st = stub_->GetStatus(&context, {}, &s);
+    if (!st.ok()) return FromGrpcStatus(st);
+    return s;
+  }
+  std::string checkpoints() const { return dir_ + "/checkpoints"; }
+  std::string journal() const { return checkpoints() + "/journal"; }
+  std::string LearnerLog() const { return dir_ + "/learner.log"; }
+
+  // Restarts the stopped learner with --resume and checks what it resumed from: the newest
+  // checkpoint's update count and the journal's episode count.
+  void RestartLearnerAndCheckResume() {
+    const JournalContents before = ReadJournal(journal());
+    ASSERT_TRUE(before.status.ok()) << before.status;
+    const size_t log_at = ReadFileOrEmpty(LearnerLog()).size();
+    ASSERT_TRUE(StartLearner(/*resume=*/true)) << ReadFileOrEmpty(LearnerLog()).substr(log_at);
+    const std::string log = ReadFileOrEmpty(LearnerLog()).substr(log_at);
+    const size_t at = log.find("resumed from ");
+    if (before.total_episodes == 0 && at == std::string::npos) {
+      EXPECT_NE(log.find("starting fresh"), std::string::npos) << log;
+      return;  // killed before it stored anything
+    }
+    ASSERT_NE(at, std::string::npos) << log;
+    std::istringstream line(log.substr(at));
+    std::string word, path;
+    int64_t updates = -1;
+    line >> word >> word >> path;
+    if (path != "the") {
+      line >> word >> updates;
+      const size_t dash = path.rfind('-');
+      EXPECT_EQ(updates, std::atoll(path.c_str() + dash + 1)) << log;  // checkpoint-<updates>.pt
+    }
+    const size_t all = log.find(" episodes in all", at);
+    ASSERT_NE(all, std::string::npos);
+    const size_t num = log.rfind("; ", all);
+    EXPECT_EQ(std::atoll(log.c_str() + num + 2), before.total_episodes)
+        << "the resumed episode count is the journal's\n" << log.substr(at, all - at);
+    ++resumes_checked_;
+  }
+
+  std::string dir_;
+  ChildProcess learner_, eval_;
+  ChildProcess envs_[2];
+  ChildProcess actors_[3];
+  int env_ports_[2] = {0, 0};
+  int learner_port_ = 0;
+  int restarts_ = 0;
+  int resumes_checked_ = 0;
+
+ private:
+  std::unique_ptr<v1::LearnerService::Stub> stub_;
+};
+
+TEST(Chaos, NoAcknowledgedEpisodeIsLostOrCountedTwiceAndTrainingGoesOn) {
+  const int seconds = EnvInt("MPDQN_CHAOS_SECONDS", 60);
+  std::mt19937 rng(static_cast<uint32_t>(EnvInt("MPDQN_CHAOS_SEED", 1)));
+  ChaosCluster c;
+  ASSERT_TRUE(c.StartEnv(0) && c.StartEnv(1));
+  ASSERT_TRUE(c.StartLearner(false)) << ReadFileOrEmpty(c.LearnerLog());
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(c.StartActor(i));
+  const absl::Time warm = absl::Now() + absl::Seconds(60);
+  while (absl::Now() < warm) {
+    auto s = c.Status();
+    if (s.ok() && s->updates() > 100) break;
+    absl::SleepFor(absl::Milliseconds(200));
+  }
+
+  // The schedule: an event every 1–3 s; stopped processes are continued 1–3 s later.
+  enum Kind { kKillActor, kStopActor, kKillEnv, kStopEnv, kKillLearner, kStopLearner, kTermLearner };
+  const char* names[] = {"SIGKILL actor", "SIGSTOP actor", "SIGKILL env server",
+                         "SIGSTOP env server", "SIGKILL learner", "SIGSTOP learner",
+                         "SIGTERM learner"};
+  std::discrete_distribution<int> pick({4, 2, 2, 1, 2, 1, 1});
+  std::map<int, int> done;
+  const absl::Time end = absl::Now() + absl::Seconds(seconds);
+  while (absl::Now() < end) {
+    absl::SleepFor(absl::Milliseconds(std::uniform_int_distribution<int>(1000, 3000)(rng)));
+    const int kind = pick(rng);
+    const absl::Duration pause = absl::Milliseconds(std::uniform_int_distribution<int>(1000, 3000)(rng));
+    const int i = std::uniform_int_distribution<int>(0, 2)(rng);
+    switch (kind) {
+      case kKillActor:
+        c.actors_[i].Signal(SIGKILL);
+        c.actors_[i].Wait(absl::Seconds(10));
+        ASSERT_TRUE(c.StartActor(i));
+        break;
+      case kStopActor:
+        c.actors_[i].Signal(SIGSTOP);
+        absl::SleepFor(pause);
+        c.actors_[i].Signal(SIGCONT);
+        break;
+      case kKillEnv:
+        c.envs_[i % 2].Signal(SIGKILL);
+        c.envs_[i % 2].Wait(absl::Seconds(10));
+        absl::SleepFor(absl::Milliseconds(500));
+        ASSERT_TRUE(c.StartEnv(i % 2)) << ReadFileOrEmpty(absl::StrCat(c.dir_, "/env", i % 2, ".log"));
+        break;
+      case kStopEnv:
+        c.envs_[i % 2].Signal(SIGSTOP);
+        absl::SleepFor(pause);
+        c.envs_[i % 2].Signal(SIGCONT);
+        break;
+      case kKillLearner:
+      case kTermLearner: {
+        c.learner_.Signal(kind == kKillLearner ? SIGKILL : SIGTERM);
+        const int status = c.learner_.Wait(absl::Seconds(60));
+        ASSERT_NE(status, -1) << "the learner did not stop";
+        if (kind == kTermLearner) {
+          EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+        }
+        c.RestartLearnerAndCheckResume();
+        if (::testing::Test::HasFatalFailure()) return;
+        break;
+      }
+      case kStopLearner:
+        c.learner_.Signal(SIGSTOP);
+        absl::SleepFor(pause);
+        c.learner_.Signal(SIGCONT);
+        break;
+    }
+    ++done[kind];
+  }
+  std::string report = "chaos: ";
+  for (const auto& [kind, n] : done) absl::StrAppend(&report, names[kind], " ×", n, ", ");
+  std::printf("%s%d learner resumes checked\n", report.c_str(), c.resumes_checked_);
+
+  // Calm: actors hand over what they hold (SIGTERM: they flush), the learner writes its final
+  // checkpoint; then the books must balance.
+  for (auto& a : c.actors_) a.Signal(SIGTERM);
+  for (auto& a : c.actors_) ASSERT_NE(a.Wait(absl::Seconds(60)), -1);
+  auto s = c.Status();
+  ASSERT_TRUE(s.ok()) << s.status();
+  const uint64_t learner_episodes = s->episodes_received(), learner_steps = s->steps_received();
+  c.learner_.Signal(SIGTERM);
+  ASSERT_NE(c.learner_.Wait(absl::Seconds(60)), -1);
+  const JournalContents j = ReadJournal(c.journal());
+  ASSERT_TRUE(j.status.ok()) << j.status;
+  int64_t duplicates = 0;
+  for (const auto& [key, times] : j.times) duplicates += times - 1;
+  EXPECT_EQ(duplicates, 0) << "requests stored more than once";
+  EXPECT_EQ(static_cast<int64_t>(learner_episodes), j.total_episodes);
+  EXPECT_EQ(static_cast<int64_t>(learner_steps), j.total_steps);
+  std::ifstream acks(c.dir_ + "/acks.log");
+  std::string actor;
+  uint64_t stream, sequence;
+  int64_t episodes, steps, acked = 0, lost = 0, acked_requests = 0;
+  while (acks >> actor >> stream >> sequence >> episodes >> steps) {
+    ++acked_requests;
+    acked += episodes;
+    auto it = j.episodes.find({actor, stream, sequence});
+    if (it == j.episodes.end() || it->second != episodes) {
+      lost += episodes;
+      ADD_FAILURE() << "acknowledged but not stored: " << actor << " " << stream << " " << sequence;
+    }
+  }
+  std::printf("chaos: %lld requests (%lld episodes) acknowledged to actors, %lld episodes stored, "
+              "%lld acknowledged episodes lost, %lld stored twice\n",
+              static_cast<long long>(acked_requests), static_cast<long long>(acked),
+              static_cast<long long>(j.total_episodes), static_cast<long long>(lost),
+              static_cast<long long>(duplicates));
+  EXPECT_GT(acked, 100) << "the cluster trained during the chaos";
+  EXPECT_EQ(lost, 0);
+
+  // Training goes on from the final checkpoint and beats a random policy (0.156 on Platform)
+  // in greedy evaluation (200 episodes, no exploration): up to three rounds of 1500 episodes
+  // more per actor (the short budget's spread, as in cluster_test).
+  c.RestartLearnerAndCheckResume();
+  double greedy = 0.0;
+  for (int round = 0; round < 3 && greedy <= 0.3; ++round) {
+    for (int i = 0; i < 2; ++i) ASSERT_TRUE(c.StartActor(i, 1500));
+    for (int i = 0; i < 2; ++i) ASSERT_NE(c.actors_[i].Wait(absl::Seconds(300)), -1);
+    ASSERT_TRUE(c.StartActor(-1, 200, absl::StrCat("eval-", round), /*eval=*/true));
+    ASSERT_NE(c.eval_.Wait(absl::Seconds(120)), -1);
+    s = c.Status();
+    ASSERT_TRUE(s.ok());
+    greedy = s->eval_return();
+    std::printf("chaos: greedy return after %llu training episodes: %.4f\n",
+                static_cast<unsigned long long>(s->episodes_received()), greedy);
+  }
+  EXPECT_GT(greedy, 0.3);
+  c.learner_.Signal(SIGTERM);
+  c.learner_.Wait(absl::Seconds(60));
+}
+
+}  // namespace
+}  // namespace mpdqn::testing
