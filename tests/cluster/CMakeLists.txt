@@ -35,3 +35,23 @@ target_compile_definitions(tls_test PRIVATE
   MPDQN_CTL_BIN="$<TARGET_FILE:mpdqnctl>")
 add_dependencies(tls_test mpdqn-env-server mpdqn-learner mpdqn-actor mpdqnctl)
 gtest_discover_tests(tls_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Chaos (tests/cluster/chaos_test.cc): kills, stops and restarts of every role while training,
+# then exact accounting. MPDQN_CHAOS_SECONDS sets its length (60 s here; tools/chaos.sh).
+add_executable(chaos_test chaos_test.cc)
+target_link_libraries(chaos_test PRIVATE mpdqn::proto mpdqn::grpc_util mpdqn::episode_journal
+                      mpdqn_process_testing GTest::gtest_main)
+target_compile_definitions(chaos_test PRIVATE
+  MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MPDQN_ENV_SERVER_BIN="$<TARGET_FILE:mpdqn-env-server>"
+  MPDQN_LEARNER_BIN="$<TARGET_FILE:mpdqn-learner>"
+  MPDQN_ACTOR_BIN="$<TARGET_FILE:mpdqn-actor>")
+add_dependencies(chaos_test mpdqn-env-server mpdqn-learner mpdqn-actor)
+gtest_discover_tests(chaos_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS chaos)
+
+# The load and soak benchmark, short (tools/bench/load_soak.sh; the full 32 × 16, 5-minute run
+# is in docs/performance.md): acknowledged = stored, no server errors, bounded RSS growth.
+add_test(NAME load_soak_short
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/bench/load_soak.sh --actors 8 --envs 4
+                 --seconds 45 --warmup 15 --max_rss_growth 0.25 --build ${CMAKE_BINARY_DIR})
+set_tests_properties(load_soak_short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS load)
