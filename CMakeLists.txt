@@ -16,10 +16,13 @@ option(MPDQN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # A clang build of the torch-free code with libFuzzer, ASan and UBSan, and only the fuzz
 # targets of tests/fuzz (tools/fuzz.sh configures and runs it).
 option(MPDQN_FUZZ "Build the libFuzzer targets only (clang, ASan + UBSan)" OFF)
+# With MPDQN_FUZZ: also the learner's submission target (LibTorch code built with clang, ASan
+# and UBSan, linked against the uninstrumented system LibTorch).
+option(MPDQN_FUZZ_LEARNER "With MPDQN_FUZZ, also build fuzz_learner_submit (needs LibTorch)" ON)
 # The sanitizer lane: the torch-free code (common/, env_server/) and its unit, parity and
 # service tests with ASan + UBSan (tools/sanitize.sh configures and runs it).
 option(MPDQN_ASAN_LANE "Build the torch-free code and its tests with ASan + UBSan" OFF)
-if(MPDQN_FUZZ OR MPDQN_ASAN_LANE)
+if(MPDQN_ASAN_LANE OR (MPDQN_FUZZ AND NOT MPDQN_FUZZ_LEARNER))
   set(MPDQN_TORCH_FREE ON)
 else()
   set(MPDQN_TORCH_FREE OFF)
@@ -76,6 +79,9 @@ add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(env_server)
 if(MPDQN_FUZZ)
+  if(MPDQN_FUZZ_LEARNER)
+    add_subdirectory(learner)
+  endif()
   add_subdirectory(tests/fuzz)
   return()
 endif()

@@ -11,6 +11,9 @@ mpdqn_fuzzer(fuzz_episode_validation mpdqn::wire)
 mpdqn_fuzzer(fuzz_config mpdqn::domains)
 mpdqn_fuzzer(fuzz_domain_steps mpdqn::domains)
 mpdqn_fuzzer(fuzz_hfo_rounding mpdqn::domains)
+if(MPDQN_FUZZ_LEARNER)
+  mpdqn_fuzzer(fuzz_learner_submit mpdqn::learner_service)
+endif()
 
 # Writes the seed corpora (corpus/<target>/) from valid requests, presets and domain defaults.
 add_executable(make_fuzz_seeds make_fuzz_seeds.cc)

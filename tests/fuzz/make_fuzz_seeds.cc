@@ -100,6 +100,12 @@ int main(int argc, char** argv) {
   Write(episodes, "goal", Submission(1, MakeEpisode(17, 4, 0, 3), 1));
   Write(episodes, "hfo", Submission(2, MakeEpisode(59, 5, 0, 4), 1));
   Write(episodes, "platform_paddpg", Submission(3, MakeEpisode(9, 3, 3, 3), 1));
+  // The learner's submission target: selector = algorithm; enough steps for a few updates.
+  const fs::path learner = corpus / "fuzz_learner_submit";
+  Write(learner, "mpdqn", Submission(0, MakeEpisode(9, 3, 0, 12), 2));
+  Write(learner, "pdqn", Submission(1, MakeEpisode(9, 3, 0, 7), 3));
+  Write(learner, "spdqn", Submission(2, MakeEpisode(9, 3, 0, 9), 2));
+  Write(learner, "paddpg", Submission(3, MakeEpisode(9, 3, 3, 12), 2));
   const fs::path config = corpus / "fuzz_config";
   for (const auto& entry : fs::directory_iterator(configs)) {
     if (entry.path().extension() != ".conf") continue;
