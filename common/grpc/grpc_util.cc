@@ -41,6 +41,11 @@ absl::Status ServerConfig::Validate() const {
   if (tls_cert_file.empty() != tls_key_file.empty()) {
     return absl::InvalidArgumentError("TLS needs both a certificate and a key file");
   }
+  if (max_threads < 8 || max_streams_per_connection < 1) {
+    return absl::InvalidArgumentError(absl::StrCat("max_threads ", max_threads,
+                                                   " (at least 8) or max_streams_per_connection ",
+                                                   max_streams_per_connection, " (at least 1)"));
+  }
   if (!tls_client_ca_file.empty() && tls_cert_file.empty()) {
     return absl::InvalidArgumentError(
         "a client CA (--tls_client_ca) needs TLS (--tls_cert and --tls_key)");
@@ -96,6 +101,10 @@ absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
   builder.AddListeningPort(absl::StrCat(host, ":", config.port), creds, &out.port);
   builder.SetMaxReceiveMessageSize(config.max_message_bytes);
   builder.SetMaxSendMessageSize(config.max_message_bytes);
+  grpc::ResourceQuota quota("mpdqn-server");
+  quota.SetMaxThreads(config.max_threads);
+  builder.SetResourceQuota(quota);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, config.max_streams_per_connection);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS,
                              static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_time)));
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,

@@ -33,6 +33,11 @@ struct ServerConfig {
   int max_message_bytes = 16 << 20;
   absl::Duration keepalive_time = absl::Seconds(20);
   absl::Duration keepalive_timeout = absl::Seconds(10);
+  // Bounds what any number of clients can make the server hold: threads of the synchronous
+  // server (each open stream holds one; beyond it new calls get RESOURCE_EXHAUSTED) and
+  // concurrent streams per connection.
+  int max_threads = 4096;
+  int max_streams_per_connection = 256;
   // Refuses non-loopback binds without a token or `insecure`, half-given TLS, and a client CA
   // without TLS.
   absl::Status Validate() const;

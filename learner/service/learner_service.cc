@@ -22,8 +22,7 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     response.Clear();
     response.set_sequence(request.sequence());
     const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
-    absl::Status s = learner_->Submit(actor, request.episodes(), request.evaluation(),
-                                      absl::Seconds(30), request.stream_id(), request.sequence());
+    absl::Status s = learner_->Submit(actor, request, absl::Seconds(30));
     response.set_accepted(s.ok());
     if (!s.ok()) StatusToProto(s, response.mutable_error());
     response.set_global_episodes(learner_->global_episodes());
@@ -69,10 +68,17 @@ grpc::Status LearnerServiceImpl::Checkpoint(grpc::ServerContext* context,
                                             const v1::CheckpointRequest* request,
                                             v1::CheckpointResponse* response) {
   if (grpc::Status s = Authenticate(*context); !s.ok()) return s;
+  absl::MutexLock lock(&checkpoint_mu_);
+  if (absl::Now() - last_checkpoint_ < kCheckpointInterval) {
+    *response = last_checkpoint_response_;
+    return grpc::Status::OK;
+  }
   auto path = learner_->WriteCheckpoint();
   if (!path.ok()) return ToGrpcStatus(path.status());
   response->set_path(*path);
   response->set_updates(learner_->updates());
+  last_checkpoint_ = absl::Now();
+  last_checkpoint_response_ = *response;
   return grpc::Status::OK;
 }
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <string>
 
+#include "absl/synchronization/mutex.h"
 #include "learner/service/learner.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 
@@ -36,6 +37,12 @@ class LearnerServiceImpl final : public v1::LearnerService::Service {
   Learner* learner_;
   const std::string auth_token_;
   std::atomic<bool> shutting_down_{false};
+  // Checkpoint calls write at most one checkpoint a second (each stalls the updates while the
+  // weights are saved; a client calling in a loop must not stop training).
+  static constexpr absl::Duration kCheckpointInterval = absl::Seconds(1);
+  absl::Mutex checkpoint_mu_;
+  absl::Time last_checkpoint_ ABSL_GUARDED_BY(checkpoint_mu_) = absl::InfinitePast();
+  v1::CheckpointResponse last_checkpoint_response_ ABSL_GUARDED_BY(checkpoint_mu_);
 };
 
 }  // namespace mpdqn::learner

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <set>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -305,6 +306,18 @@ TEST(Cluster, ResentEpisodesAreStoredOnce) {
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(s->episodes_received(), 8u);
   EXPECT_EQ(s->steps_received(), 24u);
+  // A client calling Checkpoint in a loop gets at most one checkpoint written a second.
+  std::set<std::string> paths;
+  const absl::Time start = absl::Now();
+  int calls = 0;
+  for (; calls < 200 && absl::Now() - start < absl::Milliseconds(800); ++calls) {
+    grpc::ClientContext context;
+    v1::CheckpointResponse r;
+    ASSERT_TRUE(c.stub()->Checkpoint(&context, {}, &r).ok());
+    paths.insert(r.path());
+  }
+  EXPECT_GT(calls, 5);
+  EXPECT_EQ(paths.size(), 1u) << "one checkpoint for " << calls << " calls within a second";
 }
 
 // A third-party client's episodes that break the learner's own domain (Platform: K = 3,

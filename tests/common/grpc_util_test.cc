@@ -29,6 +29,12 @@ TEST(GrpcUtil, ServerConfigEnforcesTheSecurityRules) {
   c = ServerConfig();
   c.port = 70000;
   EXPECT_FALSE(c.Validate().ok());
+  c = ServerConfig();
+  c.max_threads = 2;
+  EXPECT_FALSE(c.Validate().ok());
+  c = ServerConfig();
+  c.max_streams_per_connection = 0;
+  EXPECT_FALSE(c.Validate().ok());
 }
 
 TEST(GrpcUtil, StatusRoundTrip) {
