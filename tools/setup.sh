@@ -16,6 +16,7 @@ packages=(
   libblas-dev           # BLAS headers and link library for the dense kernels
   libopenblas0-pthread  # optimised BLAS for LibTorch and the kernels (replaces the reference BLAS)
   openssl               # deploy/make_certs.sh and the TLS tests
+  python3 python3-grpcio python3-protobuf python3-numpy python3-pytest  # python/ client and its tests
 )
 
 if [[ ${MPDQN_TORCH_PREFIX:-} == pip ]]; then

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -69,6 +70,12 @@ class ChaosCluster {
   ChaosCluster() : dir_(MakeTempDir("mpdqn-chaos-test-")) {}
   ~ChaosCluster() {
     for (auto* p : All()) p->Signal(SIGCONT);  // a stopped child is still reaped by SIGKILL
+    for (auto* p : All()) {
+      p->Signal(SIGKILL);
+      p->Wait(absl::Seconds(10));
+    }
+    // Kept for a look when the test failed; else removed (checkpoints and journal add up).
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir_);
   }
   std::vector<ChildProcess*> All() {
     std::vector<ChildProcess*> all = {&learner_};
@@ -95,7 +102,7 @@ class ChaosCluster {
         MPDQN_LEARNER_BIN, "--config=" + kConfig, "--set=" + kSet,
         absl::StrCat("--port=", learner_port_),
         absl::StrCat("--env_server=127.0.0.1:", env_ports_[0]), "--port_file=" + port_file,
-        "--checkpoint_dir=" + checkpoints(), "--checkpoint_every=300",
+        "--checkpoint_dir=" + checkpoints(), "--checkpoint_every=3000",
         // Every journal file is kept, so that the whole run can be audited at the end.
         "--keep_checkpoints=100000", "--publish_every=20"};
     if (resume) argv.push_back("--resume_if_any");  // as a restarted pod or requeued job

@@ -1,0 +1,40 @@
+"""Channels and call credentials shared by every client: loopback plaintext by default, a bearer
+token (the services' --auth_token) and TLS / mutual TLS as the C++ binaries take them."""
+import grpc
+
+
+def read_token(token_file):
+    with open(token_file) as f:
+        token = f.read().strip()
+    if not token:
+        raise ValueError(f"token file {token_file!r} is empty")
+    return token
+
+
+def _read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def make_channel(target, token=None, token_file=None, tls_ca=None, tls_cert=None, tls_key=None,
+                 max_message_bytes=64 << 20):
+    """A channel to `target` (host:port) and the metadata every call must carry."""
+    if token is None and token_file is not None:
+        token = read_token(token_file)
+    if (tls_cert is None) != (tls_key is None):
+        raise ValueError("a client certificate needs both tls_cert and tls_key")
+    if tls_cert is not None and tls_ca is None:
+        raise ValueError("tls_cert/tls_key (mutual TLS) need tls_ca")
+    options = [("grpc.max_receive_message_length", max_message_bytes),
+               ("grpc.max_send_message_length", max_message_bytes),
+               ("grpc.keepalive_time_ms", 20000), ("grpc.keepalive_timeout_ms", 10000)]
+    if tls_ca is not None:
+        creds = grpc.ssl_channel_credentials(
+            root_certificates=_read(tls_ca),
+            private_key=_read(tls_key) if tls_key else None,
+            certificate_chain=_read(tls_cert) if tls_cert else None)
+        channel = grpc.secure_channel(target, creds, options=options)
+    else:
+        channel = grpc.insecure_channel(target, options=options)
+    metadata = (("authorization", f"Bearer {token}"),) if token else ()
+    return channel, metadata

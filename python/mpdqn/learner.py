@@ -1,0 +1,56 @@
+"""The learner client: status, a watch loop and checkpoints (LearnerService)."""
+import time
+
+import grpc
+from google.protobuf.json_format import MessageToDict
+
+from .channel import make_channel
+from .errors import MpdqnError
+from .v1 import learner_service_pb2 as pb, learner_service_pb2_grpc as pb_grpc
+
+
+class LearnerClient:
+    """mpdqn.LearnerClient("127.0.0.1:50061", token_file=..., tls_ca=...)."""
+
+    def __init__(self, target, token_file=None, tls_ca=None, tls_cert=None, tls_key=None,
+                 token=None, timeout_s=10.0):
+        self.target = target
+        self.timeout_s = timeout_s
+        self._channel, self._metadata = make_channel(target, token, token_file, tls_ca, tls_cert,
+                                                     tls_key)
+        self._stub = pb_grpc.LearnerServiceStub(self._channel)
+
+    def _call(self, method, request):
+        try:
+            return method(request, metadata=self._metadata, timeout=self.timeout_s)
+        except grpc.RpcError as e:
+            raise MpdqnError.from_rpc(e) from None
+
+    def status(self):
+        """GetStatus as a dict (the proto's field names: updates, episodes_received, ...)."""
+        r = self._call(self._stub.GetStatus, pb.LearnerStatusRequest())
+        return MessageToDict(r, preserving_proto_field_name=True,
+                             including_default_value_fields=True)
+
+    def watch(self, interval_s=2.0, count=None):
+        """Yields status() every `interval_s` seconds (`count` times, or until interrupted)."""
+        n = 0
+        while count is None or n < count:
+            if n:
+                time.sleep(interval_s)
+            yield self.status()
+            n += 1
+
+    def checkpoint(self):
+        """Writes a checkpoint now; {"path": ..., "updates": ...}."""
+        r = self._call(self._stub.Checkpoint, pb.CheckpointRequest())
+        return {"path": r.path, "updates": int(r.updates)}
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

@@ -1,0 +1,93 @@
+"""Fixtures: real mpdqn-env-server and mpdqn-learner processes on loopback ports, started from
+the build (MPDQN_BUILD_DIR, default <repo>/build) and stopped after the tests."""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import pytest
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(REPO, "python"))
+BUILD = os.path.abspath(os.environ.get("MPDQN_BUILD_DIR", os.path.join(REPO, "build")))
+GOLDEN = os.path.abspath(os.environ.get("MPDQN_GOLDEN_DIR", os.path.join(REPO, "..", "shared", "golden")))
+
+
+def binary(*parts):
+    path = os.path.join(BUILD, *parts)
+    if not os.access(path, os.X_OK):
+        pytest.fail(f"{path} is missing: build first (tools/setup.sh) or set MPDQN_BUILD_DIR")
+    return path
+
+
+class Server:
+    def __init__(self, argv, workdir, name):
+        self.port_file = os.path.join(workdir, f"{name}.port")
+        self.log = os.path.join(workdir, f"{name}.log")
+        self.proc = subprocess.Popen(argv + [f"--port_file={self.port_file}", "--port=0"],
+                                     stdout=open(self.log, "w"), stderr=subprocess.STDOUT)
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            if os.path.exists(self.port_file) and open(self.port_file).read().strip():
+                self.port = int(open(self.port_file).read())
+                self.target = f"127.0.0.1:{self.port}"
+                return
+            if self.proc.poll() is not None:
+                break
+            time.sleep(0.05)
+        self.stop()
+        pytest.fail(f"{name} did not start:\n" + open(self.log).read())
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(30)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+
+
+@pytest.fixture(scope="session")
+def workdir():
+    with tempfile.TemporaryDirectory(prefix="mpdqn-python-test-") as d:
+        yield d
+
+
+@pytest.fixture(scope="session")
+def env_server(workdir):
+    s = Server([binary("env_server", "mpdqn-env-server")], workdir, "env")
+    yield s
+    s.stop()
+
+
+@pytest.fixture(scope="session")
+def token_env_server(workdir):
+    token = os.path.join(workdir, "token")
+    with open(token, "w") as f:
+        f.write("python-test-token\n")
+    s = Server([binary("env_server", "mpdqn-env-server"), f"--auth_token_file={token}"],
+               workdir, "env-token")
+    s.token_file = token
+    yield s
+    s.stop()
+
+
+@pytest.fixture(scope="session")
+def certs(workdir):
+    d = os.path.join(workdir, "certs")
+    subprocess.run(["bash", os.path.join(REPO, "deploy", "make_certs.sh"), d, "127.0.0.1"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return d
+
+
+@pytest.fixture(scope="session")
+def learner(workdir, env_server):
+    s = Server([binary("learner", "service", "mpdqn-learner"),
+                f"--config={os.path.join(REPO, 'deploy', 'configs', 'platform_mpdqn.conf')}",
+                f"--env_server={env_server.target}",
+                f"--checkpoint_dir={os.path.join(workdir, 'checkpoints')}"], workdir, "learner")
+    yield s
+    s.stop()
