@@ -6,10 +6,16 @@
 #                              [--submit_window W]  (actors: unacknowledged requests, default 4)
 #                              [--secure]  (every process requires mutual TLS and a token, made
 #                              in DIR/secrets with deploy/make_certs.sh; later commands use them)
-#   deploy/local_cluster.sh wait --episodes N [--poll_s 10] [--run_dir DIR]   progress until the
-#                              learner has received N training episodes
+#   deploy/local_cluster.sh wait --episodes N [--target_eval_return R] [--poll_s 10] [--run_dir DIR]
+#                              progress until the learner has received N training episodes or,
+#                              with R, until the evaluation actor's last 100 greedy episodes
+#                              average at least R (N still caps the wait; exit status 3 and
+#                              "target NOT reached" when the cap comes first)
 #   deploy/local_cluster.sh eval --episodes N [--run_dir DIR]   greedy evaluation of the current
 #                              policy (no exploration); writes final_eval.json in the run dir
+#   deploy/local_cluster.sh pause|resume [--run_dir DIR]   SIGSTOP / SIGCONT the actors and the
+#                              evaluation actor (training stops; pause returns once the learner
+#                              has run the updates it owed, so the policy is fixed)
 #   deploy/local_cluster.sh status|logs|down [--run_dir DIR]
 # `up` returns once everything is serving and prints progress (mpdqnctl status) every 10 s
 # until --wait_updates updates (0 = return at once); `down` stops everything cleanly (SIGTERM:
@@ -20,7 +26,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${MPDQN_BUILD_DIR:-build}
 cmd=${1:-}; shift || true
 config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
-episodes=0 poll_s=10 submit_window="" secure=0
+episodes=0 poll_s=10 submit_window="" secure=0 target="" min_eval=100
 while (($#)); do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -31,6 +37,8 @@ while (($#)); do
     --wait_updates) wait_updates=$2; shift 2 ;;
     --set) set=$2; shift 2 ;;
     --episodes) episodes=$2; shift 2 ;;
+    --target_eval_return) target=$2; shift 2 ;;
+    --min_eval_episodes) min_eval=$2; shift 2 ;;
     --poll_s) poll_s=$2; shift 2 ;;
     --submit_window) submit_window=$2; shift 2 ;;
     --secure) secure=1; shift ;;
@@ -94,7 +102,7 @@ case $cmd in
     "$build/learner/service/mpdqn-learner" --config="$config" --set="$set" --port=0 \
       --env_server="${targets[0]}" \
       --port_file="$run_dir/learner.port" --checkpoint_dir="$run_dir/checkpoints" --resume_if_any \
-      --metrics="$run_dir/learner_metrics.jsonl" "${sec[@]}" >"$run_dir/logs/learner.log" 2>&1 &
+      --metrics="$run_dir/learner_metrics.jsonl" --metrics_every_s=2 "${sec[@]}" >"$run_dir/logs/learner.log" 2>&1 &
     echo $! >"$run_dir/learner.pid"
     wait_port "$run_dir/learner.port" $! learner
     learner="127.0.0.1:$(cat "$run_dir/learner.port")"
@@ -130,7 +138,26 @@ case $cmd in
       printf '[cluster] %4ds  episodes %s/%s  updates %s  training return(100) %s  eval return(100) %s  P(goal) %s\n' \
         $((SECONDS - start)) "${got:-0}" "$episodes" "$(field updates <<<"$json")" \
         "$(field recentReturn <<<"$json")" "$(field evalReturn <<<"$json")" "$(field evalPGoal <<<"$json")"
-      [[ -n $got ]] && ((got >= episodes)) && break
+      if [[ -n $target ]]; then
+        eval_return=$(field evalReturn <<<"$json") eval_episodes=$(field evalEpisodes <<<"$json")
+        if [[ -n $eval_return && ${eval_episodes:-0} -ge $min_eval ]] &&
+           awk -v r="$eval_return" -v t="$target" 'BEGIN { exit !(r >= t) }'; then
+          echo "[cluster] target greedy return $target reached after $((SECONDS - start)) s," \
+               "${got:-0} training episodes (evaluation actor's last 100 episodes: $eval_return)"
+          echo "{\"kind\":\"target\",\"target_eval_return\":$target,\"reached\":true,\"seconds\":$((SECONDS - start)),\"train_episodes\":${got:-0},\"eval_return\":$eval_return}" \
+            >"$run_dir/target.json"
+          break
+        fi
+      fi
+      if [[ -n $got ]] && ((episodes > 0 && got >= episodes)); then
+        if [[ -n $target ]]; then
+          echo "[cluster] target greedy return $target NOT reached within $episodes episodes ($((SECONDS - start)) s)"
+          echo "{\"kind\":\"target\",\"target_eval_return\":$target,\"reached\":false,\"seconds\":$((SECONDS - start)),\"train_episodes\":$got}" \
+            >"$run_dir/target.json"
+          exit 3
+        fi
+        break
+      fi
     done
     ;;
   eval)
@@ -140,6 +167,21 @@ case $cmd in
       --actor_id final-eval --max_episodes "${episodes:-1000}" --eval_round "${episodes:-1000}" \
       --eval_pause_s 0 --summary_file "$run_dir/final_eval.json" "${sec[@]}" >"$run_dir/logs/final-eval.log" 2>&1
     cat "$run_dir/final_eval.json"
+    ;;
+  pause|resume)
+    [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }
+    for f in "$run_dir"/actor-*.pid "$run_dir"/eval.pid; do
+      [[ -f $f ]] && kill "-$([[ $cmd == pause ]] && echo STOP || echo CONT)" "$(cat "$f")" 2>/dev/null || true
+    done
+    if [[ $cmd == pause ]]; then  # until the update count stops moving (the backlog is run)
+      learner="127.0.0.1:$(cat "$run_dir/learner.port")" last=-1
+      for _ in $(seq 120); do
+        now=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" "${sec[@]}" | field updates)
+        [[ $now == "$last" ]] && break
+        last=$now
+        sleep 0.5
+      done
+    fi
     ;;
   status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status; actor_status ;;
   logs) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; tail -n 5 "$run_dir"/logs/*.log ;;

@@ -17,6 +17,7 @@ packages=(
   libopenblas0-pthread  # optimised BLAS for LibTorch and the kernels (replaces the reference BLAS)
   openssl               # deploy/make_certs.sh and the TLS tests
   python3 python3-grpcio python3-protobuf python3-numpy python3-pytest  # python/ client and its tests
+  python3-matplotlib    # tools/plot_curves.py (learning curves)
 )
 
 if [[ ${MPDQN_TORCH_PREFIX:-} == pip ]]; then

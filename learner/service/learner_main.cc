@@ -50,7 +50,8 @@ ABSL_FLAG(int64_t, publish_every, 50, "Updates between published policy versions
 ABSL_FLAG(int64_t, max_update_backlog, 2000, "Delay acknowledgements while more updates are owed.");
 ABSL_FLAG(int, max_message_bytes, 16 << 20,
           "Largest accepted message (bounds the bytes of one SubmitEpisodes request).");
-ABSL_FLAG(std::string, metrics, "", "Append a JSON-lines status record here every 10 s.");
+ABSL_FLAG(std::string, metrics, "", "Append a JSON-lines status record here every --metrics_every_s.");
+ABSL_FLAG(double, metrics_every_s, 10.0, "Seconds between --metrics records (the log line: 10 s).");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
 namespace mpdqn {
@@ -160,27 +161,38 @@ absl::Status Run() {
                absl::GetFlag(FLAGS_config), device.str(), server.address, started.port);
   WritePortFile(absl::GetFlag(FLAGS_port_file), started.port);
 
+  const double metrics_every_s = absl::GetFlag(FLAGS_metrics_every_s);
+  if (!(metrics_every_s >= 0.1)) return absl::InvalidArgumentError("--metrics_every_s must be >= 0.1");
   std::atomic<bool> done{false};
   std::thread metrics([&] {
     std::ofstream out;
     if (!absl::GetFlag(FLAGS_metrics).empty()) out.open(absl::GetFlag(FLAGS_metrics), std::ios::app);
+    absl::Time next_log = absl::Now() + absl::Seconds(10);
+    absl::Time next_record = absl::Now() + absl::Seconds(metrics_every_s);
     while (!done) {
-      for (int i = 0; i < 100 && !done; ++i) absl::SleepFor(absl::Milliseconds(100));
+      while (!done && absl::Now() < std::min(next_log, next_record)) {
+        absl::SleepFor(absl::Milliseconds(100));
+      }
+      if (done) break;
       v1::LearnerStatusResponse s;
       learner.FillStatus(&s);
-      spdlog::info("updates {} ({:.0f}/s), episodes {} ({:.1f}/s), steps {}, replay {}, return(100) {:.4f}, "
+      const bool log = absl::Now() >= next_log, record = absl::Now() >= next_record;
+      if (log) next_log += absl::Seconds(10);
+      if (record) next_record += absl::Seconds(metrics_every_s);
+      if (log) spdlog::info("updates {} ({:.0f}/s), episodes {} ({:.1f}/s), steps {}, replay {}, return(100) {:.4f}, "
                    "eval return {:.4f} P(goal) {:.3f}, eps {:.3f}, actors {}",
                    s.updates(), s.updates_per_second(), s.episodes_received(),
                    s.episodes_per_second(), s.steps_received(), s.replay_size(), s.recent_return(),
                    s.eval_return(), s.eval_p_goal(), s.epsilon(), s.actors_size());
-      if (out.is_open()) {
+      if (record && out.is_open()) {
         out << absl::StrFormat(
                    "{\"kind\":\"learner_status\",\"uptime_s\":%.1f,\"updates\":%d,\"episodes\":%d,"
-                   "\"steps\":%d,\"recent_return\":%.6f,\"eval_return\":%.6f,\"eval_p_goal\":%.4f,"
-                   "\"eval_episodes\":%d,\"updates_per_s\":%.1f,\"steps_per_s\":%.1f}",
+                   "\"steps\":%d,\"recent_return\":%.6f,\"recent_p_goal\":%.4f,\"eval_return\":%.6f,"
+                   "\"eval_p_goal\":%.4f,\"eval_episodes\":%d,\"updates_per_s\":%.1f,"
+                   "\"steps_per_s\":%.1f}",
                    s.uptime_s(), s.updates(), s.episodes_received(), s.steps_received(),
-                   s.recent_return(), s.eval_return(), s.eval_p_goal(), s.eval_episodes(),
-                   s.updates_per_second(), s.steps_per_second())
+                   s.recent_return(), s.recent_p_goal(), s.eval_return(), s.eval_p_goal(),
+                   s.eval_episodes(), s.updates_per_second(), s.steps_per_second())
             << "\n"
             << std::flush;
       }

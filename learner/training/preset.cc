@@ -1,5 +1,9 @@
 #include "learner/training/preset.h"
 
+#include <cmath>
+
+#include "absl/strings/numbers.h"
+
 #include "absl/strings/str_cat.h"
 #include "common/nets/network_options.h"
 #include "common/status.h"
@@ -38,6 +42,19 @@ absl::StatusOr<Preset> PresetFrom(const OptionMap& options, const v1::DomainSpec
   ASSIGN_OR_RETURN(t.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
   ASSIGN_OR_RETURN(t.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
   ASSIGN_OR_RETURN(t.eval_envs, r.Int("eval_envs", 100, 1, 4096));
+  ASSIGN_OR_RETURN(std::string target, r.String("target_eval_return", "none"));
+  if (target != "none") {
+    if (!absl::SimpleAtod(target, &t.target_eval_return) || !std::isfinite(t.target_eval_return)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "option 'target_eval_return': '", target, "' is not a number (or none)"));
+    }
+    t.has_target = true;
+    if (t.eval_every == 0) {
+      return absl::InvalidArgumentError(
+          "option 'target_eval_return' needs periodic evaluations: set eval_every (episodes "
+          "between them) and periodic_eval_episodes");
+    }
+  }
 
   // The domain's spec sizes the networks (NetworkConfig::Validate bounds the sizes).
   if (spec.max_episode_steps() < 1 || spec.max_episode_steps() > kMaxEpisodeSteps) {

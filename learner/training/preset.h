@@ -24,6 +24,11 @@ struct Preset {
   int eval_every = 0;        // episodes between periodic evaluations (0 = none)
   int periodic_eval_episodes = 100;
   int eval_envs = 100;
+  // Stop training once a periodic greedy evaluation (eval_every, periodic_eval_episodes) scores
+  // at least this mean return (key target_eval_return; has_target false = train the whole
+  // budget, which still caps the run).
+  bool has_target = false;
+  double target_eval_return = 0.0;
   // true: each transition enters the replay as it happens and the owed updates run after every
   // action (the reference's PDQNAgent.step loop; one-step targets only). false: whole episodes
   // are inserted when they end, then their updates run (needed for mixed n-step targets).

@@ -145,6 +145,21 @@ absl::Status Run() {
                                  on_eval, on_episode, on_transition));
   spdlog::info("training done: {} episodes, {} steps, {} updates in {:.1f} s", last.episodes,
                last.steps, last.updates, last.elapsed_s);
+  if (config.has_target) {
+    if (last.target_reached) {
+      std::printf("target greedy return %.4g reached after %lld episodes, %.1f s of training "
+                  "(%.1f s with the periodic evaluations)\n",
+                  config.target_eval_return, static_cast<long long>(last.episodes),
+                  last.target_elapsed_s - last.eval_s, last.target_elapsed_s);
+    } else {
+      std::printf("target greedy return %.4g NOT reached within %lld episodes\n",
+                  config.target_eval_return, static_cast<long long>(config.episodes));
+    }
+    emit(absl::StrFormat("{\"kind\":\"target\",\"target_eval_return\":%.6g,\"reached\":%s,"
+                         "\"train_episodes\":%d,\"elapsed_s\":%.3f,\"train_s\":%.3f}",
+                         config.target_eval_return, last.target_reached ? "true" : "false",
+                         last.episodes, last.elapsed_s, last.elapsed_s - last.eval_s));
+  }
   if (!absl::GetFlag(FLAGS_save).empty()) {
     RETURN_IF_ERROR(trainer->core().agent().Save(absl::GetFlag(FLAGS_save)));
     spdlog::info("saved agent to {}", absl::GetFlag(FLAGS_save));

@@ -82,7 +82,7 @@ absl::Status Trainer::Train(
   // next action with the current weights; store; update; ε moves at each episode's end.
   p.epsilon = config_.exploration.epsilon.Value(0);
   acting.Act(p.epsilon, &request);
-  while (p.episodes < config_.episodes) {
+  while (p.episodes < config_.episodes && !p.target_reached) {
     RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
     p.steps += acting.num_envs();
     const int64_t before = p.episodes;
@@ -124,6 +124,10 @@ absl::Status Trainer::Train(
       p.eval_s += absl::ToDoubleSeconds(absl::Now() - eval_start);
       p.updates = core_->updates();
       p.elapsed_s = absl::ToDoubleSeconds(absl::Now() - start);
+      if (config_.has_target && e.mean_return >= config_.target_eval_return) {
+        p.target_reached = true;
+        p.target_elapsed_s = p.elapsed_s;
+      }
       if (on_eval) on_eval(p, e);
     }
     if (absl::Now() - last_report >= absl::Seconds(progress_every_s)) {

@@ -38,6 +38,9 @@ struct TrainProgress {
   double recent_return = 0.0, recent_p_goal = 0.0;  // over the last 100 episodes
   double epsilon = 0.0, q_loss = 0.0, elapsed_s = 0.0;
   double eval_s = 0.0;  // of elapsed_s, the time spent in periodic evaluations
+  // With a target_eval_return: set when a periodic evaluation reached it (training stops there).
+  bool target_reached = false;
+  double target_elapsed_s = 0.0;  // wall time to it, evaluations included
 };
 
 class Trainer {
