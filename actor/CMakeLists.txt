@@ -8,4 +8,5 @@ target_link_libraries(mpdqn_actor PUBLIC mpdqn::nets mpdqn::env_session mpdqn::e
                       PRIVATE mpdqn::wire mpdqn::policy_wire)
 
 add_executable(mpdqn-actor actor_main.cc)
-target_link_libraries(mpdqn-actor PRIVATE mpdqn::actor mpdqn::security_flags absl::flags absl::flags_parse)
+target_link_libraries(mpdqn-actor PRIVATE mpdqn::actor mpdqn::security_flags mpdqn::metrics absl::flags
+                      absl::flags_parse)

@@ -7,6 +7,7 @@ target_link_libraries(mpdqn_common PUBLIC absl::status absl::statusor absl::stri
                       spdlog::spdlog Threads::Threads)
 
 add_subdirectory(grpc)
+add_subdirectory(metrics)  # prometheus-cpp
 if(NOT MPDQN_TORCH_FREE)
   add_subdirectory(nets)  # LibTorch
 endif()

@@ -91,7 +91,10 @@ class EnvServiceImpl::SessionReactor final
       return;
     }
     response_.Clear();
+    const bool step = request_.has_step();
+    const absl::Time start = absl::Now();
     session_.Handle(request_, &response_);
+    if (step) service_->stats_.step_latency.Observe(absl::ToDoubleSeconds(absl::Now() - start));
     StartWrite(&response_);
   }
 

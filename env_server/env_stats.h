@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/synchronization/mutex.h"
+#include "common/latency_histogram.h"
 #include "common/rate_meter.h"
 #include "mpdqn/v1/env_service.pb.h"
 
@@ -21,6 +22,8 @@ class EnvServerStats {
   uint64_t steps_served() const { return steps_.total(); }
 
   void Fill(v1::EnvStatusResponse* out) const;
+  // Time to serve one StepRequest (all its environments), observed by the session stream.
+  LatencyHistogram step_latency;
 
  private:
   const absl::Time start_ = absl::Now();

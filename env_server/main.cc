@@ -1,6 +1,7 @@
 // mpdqn-env-server: hosts domain instances for actors over gRPC (EnvService).
 
 #include "absl/flags/flag.h"
+#include "common/metrics/metrics_flags.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "common/grpc/grpc_util.h"
@@ -60,6 +61,25 @@ int main(int argc, char** argv) {
                server.tls_cert_file.empty()          ? ""
                : server.tls_client_ca_file.empty()   ? "; TLS"
                                                      : "; mutual TLS");
+  auto metrics = mpdqn::metrics::StartMetricsFromFlags([&](mpdqn::metrics::MetricsWriter& w) {
+    mpdqn::v1::EnvStatusResponse s;
+    service.stats().Fill(&s);
+    w.Counter("mpdqn_env_steps_total", "Environment steps served (one per environment per step)",
+              static_cast<double>(s.steps_served()));
+    w.Counter("mpdqn_env_episodes_total", "Episodes completed", static_cast<double>(s.episodes_completed()));
+    w.Counter("mpdqn_env_sessions_total", "Sessions opened", static_cast<double>(s.sessions_total()));
+    w.Gauge("mpdqn_env_sessions_active", "Open sessions", s.active_sessions());
+    w.Gauge("mpdqn_env_envs_active", "Environments in open sessions", s.active_envs());
+    w.Gauge("mpdqn_env_steps_per_second", "Environment steps per second (last few seconds)",
+            s.steps_per_second());
+    for (const auto& e : s.errors()) {
+      w.Counter("mpdqn_env_refused_requests_total", "Refused requests by kind",
+                static_cast<double>(e.count()), {{"kind", e.kind()}});
+    }
+    w.Histogram("mpdqn_env_step_seconds", "Time to serve one vector step",
+                service.stats().step_latency.Take());
+  });
+  if (!metrics.ok()) return Fail(metrics.status());
   mpdqn::WritePortFile(absl::GetFlag(FLAGS_port_file), started->port);
   const int sig = mpdqn::WaitForTerminationSignal();
   spdlog::info("signal {}: shutting down", sig);

@@ -9,3 +9,12 @@ add_subdirectory(cluster)
 add_subdirectory(multihost)
 add_subdirectory(deploy)
 add_subdirectory(slurm)
+
+# Prometheus metrics of every role scraped by a real Prometheus (tests/metrics, pytest).
+find_program(MPDQN_PYTHON3_FOR_TESTS NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MPDQN_PYTHON3_FOR_TESTS)
+  add_test(NAME prometheus_metrics
+           COMMAND ${MPDQN_PYTHON3_FOR_TESTS} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/metrics)
+  set_tests_properties(prometheus_metrics PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS prometheus
+                       ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -16,6 +16,8 @@ packages=(
   libblas-dev           # BLAS headers and link library for the dense kernels
   libopenblas0-pthread  # optimised BLAS for LibTorch and the kernels (replaces the reference BLAS)
   openssl               # deploy/make_certs.sh and the TLS tests
+  prometheus-cpp-dev    # the /metrics endpoints (--metrics_port)
+  prometheus            # the metrics test scrapes them with a real Prometheus
   python3 python3-grpcio python3-protobuf python3-numpy python3-pytest  # python/ client and its tests
   python3-matplotlib    # tools/plot_curves.py (learning curves)
 )

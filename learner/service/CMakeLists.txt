@@ -13,4 +13,5 @@ target_link_libraries(mpdqn_learner_service PUBLIC mpdqn::training mpdqn::wire m
 
 add_executable(mpdqn-learner learner_main.cc)
 target_link_libraries(mpdqn-learner PRIVATE mpdqn::learner_service mpdqn::env_client mpdqn::security_flags
+                      mpdqn::metrics
                       absl::flags absl::flags_parse)

@@ -16,6 +16,7 @@
 #include "absl/synchronization/mutex.h"
 #include "common/exploration_config.h"
 #include "common/episode_window.h"
+#include "common/latency_histogram.h"
 #include "common/rate_meter.h"
 #include "learner/service/checkpoint_store.h"
 #include "learner/service/episode_journal.h"
@@ -92,6 +93,8 @@ class Learner {
   uint64_t global_episodes() const { return global_episodes_.load(); }
   double epsilon() const { return config_.epsilon.Value(global_episodes()); }
   void FillStatus(v1::LearnerStatusResponse* out);
+  // Time from a SubmitEpisodes request's arrival to its answer (back-pressure wait included).
+  LatencyHistogram submit_latency;
   void CountError(const std::string& kind);
   // Writes checkpoint-<updates>.pt through the CheckpointStore (atomic, newest N kept), with
   // the episode counts, the journal position and the last accepted sequence of every actor;

@@ -22,7 +22,9 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     response.Clear();
     response.set_sequence(request.sequence());
     const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
+    const absl::Time start = absl::Now();
     absl::Status s = learner_->Submit(actor, request, absl::Seconds(30));
+    learner_->submit_latency.Observe(absl::ToDoubleSeconds(absl::Now() - start));
     response.set_accepted(s.ok());
     if (!s.ok()) StatusToProto(s, response.mutable_error());
     response.set_global_episodes(learner_->global_episodes());
