@@ -2,6 +2,8 @@
 token (the services' --auth_token) and TLS / mutual TLS as the C++ binaries take them."""
 import grpc
 
+from .errors import MpdqnError
+
 
 def read_token(token_file):
     with open(token_file) as f:
@@ -38,3 +40,31 @@ def make_channel(target, token=None, token_file=None, tls_ca=None, tls_cert=None
         channel = grpc.insecure_channel(target, options=options)
     metadata = (("authorization", f"Bearer {token}"),) if token else ()
     return channel, metadata
+
+
+class ServiceClient:
+    """What every service client shares: the channel, its call metadata and deadline, calls that
+    raise MpdqnError, close() and use as a context manager."""
+
+    def __init__(self, target, stub_class, token_file=None, tls_ca=None, tls_cert=None,
+                 tls_key=None, token=None, timeout_s=30.0):
+        self.target = target
+        self.timeout_s = timeout_s
+        self._channel, self._metadata = make_channel(target, token, token_file, tls_ca, tls_cert,
+                                                     tls_key)
+        self._stub = stub_class(self._channel)
+
+    def _call(self, method, request):
+        try:
+            return method(request, metadata=self._metadata, timeout=self.timeout_s)
+        except grpc.RpcError as e:
+            raise MpdqnError.from_rpc(e) from None
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

@@ -8,7 +8,7 @@ import grpc
 import numpy as np
 
 from . import spaces
-from .channel import make_channel
+from .channel import ServiceClient
 from .errors import MpdqnError
 from .v1 import domain_pb2, env_service_pb2 as pb, env_service_pb2_grpc as pb_grpc
 
@@ -81,49 +81,30 @@ def _options(options):
     return out
 
 
-class Client:
+class Client(ServiceClient):
     """A connection to one mpdqn-env-server. mpdqn.connect() makes one."""
 
     def __init__(self, target, token_file=None, tls_ca=None, tls_cert=None, tls_key=None,
                  token=None, timeout_s=30.0):
-        self.target = target
-        self.timeout_s = timeout_s
-        self._channel, self._metadata = make_channel(target, token, token_file, tls_ca, tls_cert,
-                                                     tls_key)
-        self._stub = pb_grpc.EnvServiceStub(self._channel)
+        super().__init__(target, pb_grpc.EnvServiceStub, token_file, tls_ca, tls_cert, tls_key,
+                         token, timeout_s)
 
     def spec(self, domain, **options):
-        try:
-            r = self._stub.GetSpec(pb.GetSpecRequest(domain=domain, options=_options(options)),
-                                   metadata=self._metadata, timeout=self.timeout_s)
-        except grpc.RpcError as e:
-            raise MpdqnError.from_rpc(e) from None
+        r = self._call(self._stub.GetSpec,
+                       pb.GetSpecRequest(domain=domain, options=_options(options)))
         return Spec.from_proto(r.spec)
 
     def status(self):
         """The server's EnvService.GetStatus as a dict."""
         from google.protobuf.json_format import MessageToDict
-        try:
-            r = self._stub.GetStatus(pb.EnvStatusRequest(), metadata=self._metadata,
-                                     timeout=self.timeout_s)
-        except grpc.RpcError as e:
-            raise MpdqnError.from_rpc(e) from None
-        return MessageToDict(r, preserving_proto_field_name=True)
+        return MessageToDict(self._call(self._stub.GetStatus, pb.EnvStatusRequest()),
+                             preserving_proto_field_name=True)
 
     def make_vec(self, domain, num_envs, seed=0, options=None, auto_reset=True):
         return VecEnv(self, domain, num_envs, seed, _options(options), auto_reset)
 
     def make(self, domain, seed=0, **options):
         return Env(self, domain, seed, _options(options))
-
-    def close(self):
-        self._channel.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 _END_REASONS = {v.number: v.name.replace("END_REASON_", "").lower()

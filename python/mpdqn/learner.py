@@ -1,30 +1,19 @@
 """The learner client: status, a watch loop and checkpoints (LearnerService)."""
 import time
 
-import grpc
 from google.protobuf.json_format import MessageToDict
 
-from .channel import make_channel
-from .errors import MpdqnError
+from .channel import ServiceClient
 from .v1 import learner_service_pb2 as pb, learner_service_pb2_grpc as pb_grpc
 
 
-class LearnerClient:
+class LearnerClient(ServiceClient):
     """mpdqn.LearnerClient("127.0.0.1:50061", token_file=..., tls_ca=...)."""
 
     def __init__(self, target, token_file=None, tls_ca=None, tls_cert=None, tls_key=None,
                  token=None, timeout_s=10.0):
-        self.target = target
-        self.timeout_s = timeout_s
-        self._channel, self._metadata = make_channel(target, token, token_file, tls_ca, tls_cert,
-                                                     tls_key)
-        self._stub = pb_grpc.LearnerServiceStub(self._channel)
-
-    def _call(self, method, request):
-        try:
-            return method(request, metadata=self._metadata, timeout=self.timeout_s)
-        except grpc.RpcError as e:
-            raise MpdqnError.from_rpc(e) from None
+        super().__init__(target, pb_grpc.LearnerServiceStub, token_file, tls_ca, tls_cert,
+                         tls_key, token, timeout_s)
 
     def status(self):
         """GetStatus as a dict (the proto's field names: updates, episodes_received, ...)."""
@@ -45,12 +34,3 @@ class LearnerClient:
         """Writes a checkpoint now; {"path": ..., "updates": ...}."""
         r = self._call(self._stub.Checkpoint, pb.CheckpointRequest())
         return {"path": r.path, "updates": int(r.updates)}
-
-    def close(self):
-        self._channel.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()

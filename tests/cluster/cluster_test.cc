@@ -6,6 +6,8 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <cmath>
 #include <cstdio>
@@ -408,6 +410,38 @@ TEST(Cluster, LearnerRefusesEpisodesOutsideItsDomainAndKeepsTraining) {
 }
 
 // With a token every service refuses anonymous callers, and actors holding the token train.
+// --checkpoint_every and --keep_checkpoints against a real learner: periodic checkpoints every
+// 100 updates, only the newest 2 kept, the journal trimmed to what they need.
+TEST(Cluster, PeriodicCheckpointsAreRotated) {
+  Cluster c;
+  ASSERT_TRUE(c.StartEnv()) << ReadFileOrEmpty(c.Log("env"));
+  std::vector<std::string> argv = {MPDQN_LEARNER_BIN, "--config=" + kConfig, "--set=" + kSet,
+                                   "--port=0", "--env_server=127.0.0.1:" + std::to_string(c.env_port_),
+                                   "--port_file=" + c.dir_ + "/learner.port",
+                                   "--checkpoint_dir=" + c.dir_ + "/checkpoints",
+                                   "--checkpoint_every=100", "--keep_checkpoints=2"};
+  ASSERT_TRUE(c.learner_.Start(argv, c.Log("learner")));
+  c.learner_port_ = WaitForPortFile(c.dir_ + "/learner.port", absl::Seconds(30));
+  ASSERT_GT(c.learner_port_, 0) << ReadFileOrEmpty(c.Log("learner"));
+  ChildProcess actor;
+  ASSERT_TRUE(actor.Start(c.ActorArgs("actor", 600, false), c.Log("actor")));
+  ASSERT_NE(actor.Wait(absl::Seconds(120)), -1);
+  ASSERT_TRUE(c.learner_.Signal(SIGKILL));  // no final checkpoint: only the periodic ones
+  c.learner_.Wait(absl::Seconds(10));
+  std::vector<int64_t> kept;
+  for (const auto& e : std::filesystem::directory_iterator(c.dir_ + "/checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("checkpoint-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == ".pt") {
+      kept.push_back(std::atoll(name.c_str() + 11));
+    }
+  }
+  std::sort(kept.begin(), kept.end());
+  ASSERT_EQ(kept.size(), 2u) << ReadFileOrEmpty(c.Log("learner"));
+  EXPECT_EQ(kept[0] % 100, 0);
+  EXPECT_EQ(kept[1], kept[0] + 100) << "the newest two";
+  EXPECT_GE(kept[1], 300);
+}
+
 TEST(Cluster, TokenProtectsEveryServiceAndActorsWithItTrain) {
   Cluster c;
   c.UseToken("cluster-test-token-7f3a");
