@@ -103,3 +103,12 @@ elif any(r["kind"] == "periodic_eval" for r in map(json.loads, open(os.path.join
 json.dump({"episodes": episodes, "runs": rows, "mean_greedy_return": statistics.mean(g)},
           open(os.path.join(out, "summary.json"), "w"), indent=1)
 EOF
+# Learning curves of all seeds (mean ± std), beside the results.
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  files=()
+  for seed in $seeds; do files+=("$out/$seed.jsonl"); done
+  target_args=()
+  [[ $eval_every != 0 ]] && target_args=(--target "$target")
+  /usr/bin/python3 tools/plot_curves.py --train "${files[@]}" --out "$out/learning_curves.png" \
+    --title "$(basename "$config") — seeds $seeds" "${target_args[@]}"
+fi

@@ -44,3 +44,11 @@ for domain in $domains; do
   done
 done
 echo "[paper_results] results in $out/results.jsonl"
+# Learning curves per domain × algorithm (mean ± std over the seeds), beside the results.
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  for f in "$out"/*_seed*.jsonl; do [[ -e $f ]] && basename "$f" | sed 's/_seed.*//'; done | sort -u |
+    while read -r run; do
+      /usr/bin/python3 tools/plot_curves.py --train "$out/${run}"_seed*.jsonl --out "$out/$run.png" \
+        --title "$run" --label "$run" >/dev/null && echo "[paper_results] curves: $out/$run.png"
+    done
+fi
