@@ -173,8 +173,10 @@ void EpisodeSink::ReadAcks(Stream* stream) {
           }
         }
       } else if (response.error().code() ==
-                 static_cast<int>(absl::StatusCode::kDeadlineExceeded)) {
-        // Back-pressure timeout: queue it again (a new sequence number, at the end).
+                     static_cast<int>(absl::StatusCode::kDeadlineExceeded) ||
+                 response.error().code() == static_cast<int>(absl::StatusCode::kUnavailable)) {
+        // Back-pressure timeout, or a learner that could not store it now (shutting down, its
+        // journal not writable): queue it again (a new sequence number, at the end).
         p.request.set_sequence(++sequence_);
         pending_.push_back(std::move(p));
       } else {

@@ -7,8 +7,9 @@
 // without any acknowledgement while requests are outstanding (a learner that stopped
 // answering) — and the learner drops any it already accepted, so every episode is stored
 // exactly once. The window carries the learner's back-pressure: when it is full, Send waits.
-// A learner's DeadlineExceeded answer (its own back-pressure timeout) queues the request
-// again; any other refusal is counted as rejected and logged.
+// A learner's DeadlineExceeded answer (its own back-pressure timeout) or Unavailable (shutting
+// down, or its episode journal not writable) queues the request again; any other refusal is
+// counted as rejected and logged.
 #pragma once
 
 #include <atomic>

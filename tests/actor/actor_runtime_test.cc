@@ -67,10 +67,10 @@ class FakeLearner final : public v1::LearnerService::Service {
       response.set_sequence(request.sequence());
       {
         absl::MutexLock lock(&mu_);
-        if (deadline_once_) {
-          deadline_once_ = false;
+        if (!refuse_once_.ok()) {
           response.set_accepted(false);
-          StatusToProto(absl::DeadlineExceededError("behind"), response.mutable_error());
+          StatusToProto(refuse_once_, response.mutable_error());
+          refuse_once_ = absl::OkStatus();
         } else if (request.episodes_size() > 0 && request.episodes(0).policy_version() == 666) {
           response.set_accepted(false);
           StatusToProto(absl::InvalidArgumentError("episode 0: bad"), response.mutable_error());
@@ -137,9 +137,10 @@ class FakeLearner final : public v1::LearnerService::Service {
     break_after_ = requests;
     store_on_break_ = store_first;
   }
-  void DeadlineOnce() {
+  // The next request is refused with `status` (transient refusals are resent by the sink).
+  void RefuseOnce(absl::Status status) {
     absl::MutexLock lock(&mu_);
-    deadline_once_ = true;
+    refuse_once_ = std::move(status);
   }
   void EndWatchStream() {
     absl::MutexLock lock(&mu_);
@@ -172,7 +173,8 @@ class FakeLearner final : public v1::LearnerService::Service {
   std::map<uint64_t, uint64_t> last_;
   std::vector<v1::EpisodeData> episodes_;
   int duplicates_ = 0, break_after_ = 0;
-  bool store_on_break_ = false, deadline_once_ = false, end_watch_ = false, has_policy_ = false;
+  bool store_on_break_ = false, end_watch_ = false, has_policy_ = false;
+  absl::Status refuse_once_;
   v1::PolicyUpdate policy_;
 };
 
@@ -349,25 +351,29 @@ TEST(EpisodeSink, ReconnectsWhenTheLearnerNeverAnswers) {
   EXPECT_EQ(sink.accepted().first, 1);
 }
 
-// The learner's back-pressure timeout queues the request again; a refusal is counted, not
-// retried, and not counted as accepted.
+// The learner's back-pressure timeout (DeadlineExceeded) and a learner that cannot store the
+// request now (Unavailable: shutting down, journal not writable) queue the request again; a
+// refusal is counted, not retried, and not counted as accepted.
 TEST(EpisodeSink, RequeuesAfterBackPressureAndCountsRefusals) {
-  FakeLearner learner;
-  Served served = Serve(&learner);
-  learner.DeadlineOnce();
-  EpisodeSink sink(SinkConfig(served, 2), nullptr);
-  AddEpisode(sink);
-  ASSERT_TRUE(sink.Send());
-  AddEpisode(sink, /*tag=*/666);
-  AddEpisode(sink, /*tag=*/666);
-  ASSERT_TRUE(sink.Send());
-  AddEpisode(sink);
-  ASSERT_TRUE(sink.Send());
-  ASSERT_TRUE(sink.Flush(absl::Now() + absl::Seconds(20)));
-  EXPECT_EQ(sink.accepted().first, 2);
-  EXPECT_EQ(sink.rejected(), 2u);
-  EXPECT_EQ(learner.stored(), 2u);
-  EXPECT_EQ(sink.unacknowledged(), 0u);
+  for (const absl::Status& transient :
+       {absl::DeadlineExceededError("behind"), absl::UnavailableError("journal not writable")}) {
+    FakeLearner learner;
+    Served served = Serve(&learner);
+    learner.RefuseOnce(transient);
+    EpisodeSink sink(SinkConfig(served, 2), nullptr);
+    AddEpisode(sink);
+    ASSERT_TRUE(sink.Send());
+    AddEpisode(sink, /*tag=*/666);
+    AddEpisode(sink, /*tag=*/666);
+    ASSERT_TRUE(sink.Send());
+    AddEpisode(sink);
+    ASSERT_TRUE(sink.Send());
+    ASSERT_TRUE(sink.Flush(absl::Now() + absl::Seconds(20)));
+    EXPECT_EQ(sink.accepted().first, 2) << transient;
+    EXPECT_EQ(sink.rejected(), 2u);
+    EXPECT_EQ(learner.stored(), 2u);
+    EXPECT_EQ(sink.unacknowledged(), 0u);
+  }
 }
 
 // A stop ends a Send that waits for the learner.
