@@ -18,3 +18,7 @@ if(MPDQN_PYTHON3_FOR_TESTS)
   set_tests_properties(prometheus_metrics PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS prometheus
                        ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# tools/experiments/table1.sh: result lines, resumability, exact reruns (short runs).
+add_test(NAME table1_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/table1_test.sh)
+set_tests_properties(table1_script PROPERTIES TIMEOUT 300 ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR}")

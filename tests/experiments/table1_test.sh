@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# tools/experiments/table1.sh, short: two Platform runs of 40 episodes, one JSON line each with
+# every field the reproduction needs; a second call skips them (resumable), --max_runs bounds a
+# sitting, and a rerun of a run gives the same numbers (mpdqn-train is deterministic).
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+dir=$(mktemp -d /tmp/mpdqn-table1-test.XXXXXX)
+trap 'rm -rf "$dir"' EXIT
+t1=("$repo/tools/experiments/table1.sh" --domains platform --episodes 40 --results "$dir/r.jsonl" --work "$dir/w")
+"${t1[@]}" --algorithms "mpdqn pdqn" --seeds 1 >"$dir/1.out"
+[[ $(wc -l <"$dir/r.jsonl") == 2 ]] || { echo "FAIL: want 2 result lines"; cat "$dir/1.out"; exit 1; }
+"${t1[@]}" --algorithms "mpdqn pdqn" --seeds "1 2" --max_runs 1 >"$dir/2.out"
+grep -q "done before, skipped" "$dir/2.out" || { echo "FAIL: finished runs not skipped"; cat "$dir/2.out"; exit 1; }
+[[ $(wc -l <"$dir/r.jsonl") == 3 ]] || { echo "FAIL: --max_runs 1 should add one line"; exit 1; }
+"${t1[@]}" --algorithms mpdqn --seeds 1 --results "$dir/again.jsonl" >/dev/null
+python3 - "$dir/r.jsonl" "$dir/again.jsonl" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+need = {"domain", "algorithm", "seed", "episodes", "preset", "preset_sha256", "commit",
+        "greedy_return_mean", "greedy_return_std", "p_goal", "steps_to_goal",
+        "steps_to_goal_per_episode", "updates", "wall_s", "machine"}
+for r in rows:
+    missing = need - set(r)
+    assert not missing, f"missing fields {missing}"
+    assert r["episodes"] == 40 and r["eval_episodes"] == 1000
+first = next(r for r in rows if r["algorithm"] == "mpdqn" and r["seed"] == 1)
+again = json.loads(open(sys.argv[2]).readline())
+for k in ("greedy_return_mean", "greedy_return_std", "p_goal", "updates"):
+    assert first[k] == again[k], (k, first[k], again[k])
+print("table1_test: ok (3 runs, resumable, rerun identical)")
+PY
