@@ -51,7 +51,7 @@ def series_of_train(path):
         run_goal = np.convolve(goal, kernel)[:len(ret)] / counts
         # Wall time per episode from the progress and evaluation lines (interpolated).
         marks = sorted([(0, 0.0)] + [(r["episodes"], r["elapsed_s"]) for r in prog] +
-                       [(r["train_episodes"], r["elapsed_s"]) for r in evals])
+                       [(r["train_episodes"], r["elapsed_s"]) for r in evals if "elapsed_s" in r])
         t = np.interp(np.arange(1, len(ret) + 1), [m[0] for m in marks], [m[1] for m in marks])
         train = {"episodes": list(range(1, len(ret) + 1)), "time": list(t),
                  "return": list(run_ret), "p_goal": list(run_goal)}
@@ -60,7 +60,9 @@ def series_of_train(path):
                  "return": [r["recent_return"] for r in prog], "p_goal": [r["recent_p_goal"] for r in prog]}
     s = {
         "train": train,
-        "eval": {"episodes": [r["train_episodes"] for r in evals], "time": [r["elapsed_s"] for r in evals],
+        "eval": {"episodes": [r["train_episodes"] for r in evals],
+                 "time": ([r["elapsed_s"] for r in evals] if all("elapsed_s" in r for r in evals)
+                          else [None] * len(evals)),
                  "return": [r["mean_return"] for r in evals], "p_goal": [r["p_goal"] for r in evals]},
     }
     if not prog:
@@ -83,8 +85,31 @@ def series_of_learner(path):
     }
 
 
+def series_of_reference(path):
+    """../shared/golden/curves: the reference's per-episode training returns (variant per_step),
+    one run per line; its greedy evaluation after training as one point. No wall time."""
+    runs = []
+    for r in read_lines(path):
+        if r.get("variant", "per_step") != "per_step":
+            continue
+        ret = np.array(r["train_returns"], float)
+        kernel = np.ones(100)
+        counts = np.convolve(np.ones(len(ret)), kernel)[:len(ret)]
+        run_ret = np.convolve(ret, kernel)[:len(ret)] / counts
+        n = len(ret)
+        runs.append({
+            "train": {"episodes": list(range(1, n + 1)), "time": [None] * n,
+                      "return": list(run_ret), "p_goal": [None] * n},
+            "eval": {"episodes": [n], "time": [None], "return": [r["eval_mean"]], "p_goal": [None]},
+        })
+    if not runs:
+        sys.exit(f"plot_curves: {path}: no per_step reference runs")
+    return runs
+
+
 def mean_std(runs, x_key, y_key):
     """Runs interpolated onto a common grid over the x range of all runs."""
+    runs = [r for r in runs if r[x_key] and r[x_key][0] is not None]
     curves = [(np.asarray(r[x_key], float), np.asarray(r[y_key], dtype=object)) for r in runs]
     curves = [(x, np.asarray([np.nan if v is None else v for v in y], float)) for x, y in curves]
     curves = [(x, y) for x, y in curves if len(x) and not np.all(np.isnan(y))]
@@ -111,6 +136,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--train", nargs="*", default=[], help="mpdqn-train --metrics files (one per run)")
     p.add_argument("--learner", nargs="*", default=[], help="mpdqn-learner --metrics files")
+    p.add_argument("--reference", help="../shared/golden/curves/platform_mpdqn_reference.jsonl")
     p.add_argument("--out", required=True)
     p.add_argument("--title", default="")
     p.add_argument("--target", type=float)
@@ -121,8 +147,10 @@ def main():
         groups.append((a.label or "mpdqn-train", [series_of_train(f) for f in a.train]))
     if a.learner:
         groups.append((a.label or "cluster", [series_of_learner(f) for f in a.learner]))
+    if a.reference:
+        groups.append(("reference", series_of_reference(a.reference)))
     if not groups:
-        sys.exit("plot_curves: give --train and/or --learner metrics files")
+        sys.exit("plot_curves: give --train, --learner and/or --reference files")
     fig, axes = plt.subplots(2, 2, figsize=(12, 8), squeeze=False)
     for col, (x_key, x_label) in enumerate((("episodes", "training episodes"), ("time", "wall time (s)"))):
         for row, (y_key, y_label) in enumerate((("return", "return"), ("p_goal", "P(goal)"))):
@@ -133,6 +161,13 @@ def main():
                     if m is None:
                         continue
                     grid, mean, std, n = m
+                    if len(runs[0][part]["episodes"]) == 1:  # one point per run (the reference's eval)
+                        xs = [r[part][x_key][0] for r in runs]
+                        ys = [r[part][y_key][0] for r in runs]
+                        ax.errorbar([np.mean(xs)], [np.mean(ys)], yerr=[np.std(ys)], fmt="o",
+                                    capsize=4, label=f"{name}: greedy evaluation after training, "
+                                    f"mean ± std of {n} runs")
+                        continue
                     what = "training (last 100)" if part == "train" else "greedy evaluation"
                     lab = f"{name}: {what}" + (f", mean ± std of {n} runs" if n > 1 else "")
                     line, = ax.plot(grid, mean, style, label=lab)
