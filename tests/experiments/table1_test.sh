@@ -29,3 +29,12 @@ for k in ("greedy_return_mean", "greedy_return_std", "p_goal", "updates"):
     assert first[k] == again[k], (k, first[k], again[k])
 print("table1_test: ok (3 runs, resumable, rerun identical)")
 PY
+# The summary: our rows beside the paper's, and written between its markers.
+printf '# r\n\n<!-- table1:begin -->\nold\n<!-- table1:end -->\n' >"$dir/doc.md"
+python3 "$repo/tools/experiments/table1_summary.py" "$dir/r.jsonl" --write "$dir/doc.md" >"$dir/summary.out"
+grep -q "| MP-DQN (ours) | 0.[0-9]* ± 0.[0-9]* (2 seeds) |" "$dir/summary.out" || { echo "FAIL: summary"; cat "$dir/summary.out"; exit 1; }
+if [[ -f "$repo/../shared/spec/results.md" ]]; then
+  grep -q "| MP-DQN (paper) | 0.987 ± 0.039 |" "$dir/summary.out" || { echo "FAIL: the paper's row"; cat "$dir/summary.out"; exit 1; }
+fi
+grep -q "MP-DQN (ours)" "$dir/doc.md" && ! grep -q "^old$" "$dir/doc.md" || { echo "FAIL: --write"; cat "$dir/doc.md"; exit 1; }
+echo "table1_test: summary ok"
