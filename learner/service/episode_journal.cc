@@ -258,11 +258,4 @@ void EpisodeJournal::DropBefore(uint64_t index) {
   }
 }
 
-uint64_t EpisodeJournal::bytes() const {
-  uint64_t total = 0;
-  std::error_code ec;
-  for (const Segment& s : ListSegments(dir_)) total += fs::file_size(s.path, ec);
-  return total;
-}
-
 }  // namespace mpdqn::learner

@@ -52,7 +52,6 @@ class EpisodeJournal {
   uint64_t next_index() const { return next_index_; }
   // Deletes the files whose records all have indices below `index` (never the current one).
   void DropBefore(uint64_t index);
-  uint64_t bytes() const;  // on disk, all files
   const std::string& dir() const { return dir_; }
 
  private:

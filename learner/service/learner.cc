@@ -148,20 +148,14 @@ absl::Status Learner::Submit(const std::string& actor_id,
                                                    kMaxEpisodesPerRequest, " episodes, got ",
                                                    data.size()));
   }
-  // Every episode is checked (once, by the replay's own check) before any is stored.
   std::vector<Episode> episodes;
-  episodes.reserve(data.size());
-  for (const v1::EpisodeData& d : data) episodes.push_back(EpisodeFromProto(d));
   std::vector<CheckedEpisode> checked;
-  checked.reserve(episodes.size());
-  for (size_t i = 0; i < episodes.size(); ++i) {
+  {
     std::string kind;
-    auto c = checker_->Check(episodes[i], &kind);
-    if (!c.ok()) {
+    if (absl::Status s = CheckEpisodes(data, &episodes, &checked, &kind); !s.ok()) {
       CountError(kind);
-      return absl::InvalidArgumentError(absl::StrCat("episode ", i, ": ", c.status().message()));
+      return s;
     }
-    checked.push_back(*c);
   }
   bool too_many_actors;
   {
@@ -224,11 +218,35 @@ absl::Status Learner::Submit(const std::string& actor_id,
                        written.message()));
     }
   }
-  for (const CheckedEpisode& episode : checked) core_->Insert(episode);  // all or none
+  Store(actor_id, request, episodes, checked);
   if (stream_id != 0) accepted_sequence_[actor_id] = {stream_id, sequence};
   RefreshFigures();
-  CountStored(actor_id, request, episodes);
   return absl::OkStatus();
+}
+
+absl::Status Learner::CheckEpisodes(const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
+                                    std::vector<Episode>* episodes,
+                                    std::vector<CheckedEpisode>* checked, std::string* kind) const {
+  episodes->clear();
+  episodes->reserve(data.size());  // no reallocation after this: `checked` holds views
+  for (const v1::EpisodeData& d : data) episodes->push_back(EpisodeFromProto(d));
+  checked->clear();
+  checked->reserve(episodes->size());
+  for (size_t i = 0; i < episodes->size(); ++i) {
+    auto c = checker_->Check((*episodes)[i], kind);
+    if (!c.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("episode ", i, ": ", c.status().message()));
+    }
+    checked->push_back(*c);
+  }
+  return absl::OkStatus();
+}
+
+void Learner::Store(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
+                    const std::vector<Episode>& episodes,
+                    const std::vector<CheckedEpisode>& checked) {
+  for (const CheckedEpisode& episode : checked) core_->Insert(episode);  // all or none
+  CountStored(actor_id, request, episodes);
 }
 
 void Learner::CountStored(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
@@ -431,20 +449,13 @@ absl::Status Learner::Resume() {
       // Stored again exactly as when it arrived: checked against this learner's domain (a
       // journal from another preset is refused), inserted, counted.
       std::vector<Episode> episodes;
-      for (const v1::EpisodeData& d : r.episodes()) episodes.push_back(EpisodeFromProto(d));
-      std::vector<CheckedEpisode> checked;  // views of `episodes`
-      for (size_t i = 0; i < episodes.size(); ++i) {
-        std::string kind;
-        auto c = checker_->Check(episodes[i], &kind);
-        if (!c.ok()) {
-          return absl::DataLossError(absl::StrCat("episode journal request ", index, " episode ",
-                                                  i, ": ", c.status().message(),
-                                                  " (written by another preset?)"));
-        }
-        checked.push_back(*c);
+      std::vector<CheckedEpisode> checked;
+      std::string kind;
+      if (absl::Status s = CheckEpisodes(r.episodes(), &episodes, &checked, &kind); !s.ok()) {
+        return absl::DataLossError(absl::StrCat("episode journal request ", index, " ",
+                                                s.message(), " (written by another preset?)"));
       }
-      for (const CheckedEpisode& e : checked) core_->Insert(e);
-      CountStored(r.actor_id(), r, episodes);
+      Store(r.actor_id(), r, episodes, checked);
       ++replayed_records;
       replayed_episodes += episodes.size();
       return absl::OkStatus();

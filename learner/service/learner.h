@@ -107,6 +107,16 @@ class Learner {
   void Publish() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
   // Copies the figures GetStatus reports, so status calls never wait for an update.
   void RefreshFigures() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
+  // A request's episodes converted and checked by the replay's checker, all before any is
+  // stored (`checked` holds views into `episodes`). On the first that fails: InvalidArgument
+  // "episode i: ..." and its `kind`.
+  absl::Status CheckEpisodes(const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
+                             std::vector<Episode>* episodes,
+                             std::vector<CheckedEpisode>* checked, std::string* kind) const;
+  // Inserts a checked request's episodes (all of them) and counts them in the status figures.
+  void Store(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
+             const std::vector<Episode>& episodes, const std::vector<CheckedEpisode>& checked)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
   // Counts one stored training request in the status figures.
   void CountStored(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
                    const std::vector<Episode>& episodes);
