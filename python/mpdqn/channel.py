@@ -42,7 +42,17 @@ def make_channel(target, token=None, token_file=None, tls_ca=None, tls_cert=None
     return channel, metadata
 
 
-class ServiceClient:
+class Closing:
+    """`with x:` closes x at the end (x.close())."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class ServiceClient(Closing):
     """What every service client shares: the channel, its call metadata and deadline, calls that
     raise MpdqnError, close() and use as a context manager."""
 
@@ -62,9 +72,3 @@ class ServiceClient:
 
     def close(self):
         self._channel.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()

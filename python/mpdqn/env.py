@@ -8,7 +8,7 @@ import grpc
 import numpy as np
 
 from . import spaces
-from .channel import ServiceClient
+from .channel import Closing, ServiceClient
 from .errors import MpdqnError
 from .v1 import domain_pb2, env_service_pb2 as pb, env_service_pb2_grpc as pb_grpc
 
@@ -163,7 +163,7 @@ class _Session:
             self._call.cancel()
 
 
-class VecEnv:
+class VecEnv(Closing):
     """num_envs environments of one domain in one session, stepped together.
 
     reset() -> obs (num_envs × observation_size, float32); step(actions, params) -> (obs, rewards,
@@ -247,14 +247,8 @@ class VecEnv:
     def close(self):
         self._session.close()
 
-    def __enter__(self):
-        return self
 
-    def __exit__(self, *exc):
-        self.close()
-
-
-class Env:
+class Env(Closing):
     """One environment, Gymnasium-style: reset(seed=None) -> (obs, info); step((action, params))
     -> (obs, reward, terminated, truncated, info). `params` is the flat vector of every action's
     parameters (spec.parameter_size) or a sequence of per-action arrays (as gym-platform's)."""
@@ -297,9 +291,3 @@ class Env:
 
     def close(self):
         self._vec.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
