@@ -43,6 +43,10 @@ ABSL_FLAG(std::string, ack_log, "",
 ABSL_FLAG(int, submit_window, 4,
           "Requests written to the learner before waiting for their acknowledgements (each "
           "request carries the episodes that ended in one vector step).");
+ABSL_FLAG(int, piece_steps, 1,
+          "Training: send each episode in progress to the learner every N transitions, so a "
+          "one-step learner samples them at once (the reference's per-step loop); 0 = whole "
+          "episodes when they end.");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
 namespace mpdqn {
@@ -82,6 +86,7 @@ absl::StatusOr<actor::ActorConfig> ConfigFromFlags() {
   }
   c.submit_window = static_cast<size_t>(absl::GetFlag(FLAGS_submit_window));
   c.ack_log = absl::GetFlag(FLAGS_ack_log);
+  c.piece_steps = absl::GetFlag(FLAGS_piece_steps);
   RETURN_IF_ERROR(c.Validate());
   return c;
 }

@@ -29,6 +29,7 @@ absl::Status ActorConfig::Validate() const {
   if (max_episodes < 0) return absl::InvalidArgumentError("max_episodes must be >= 0");
   if (eval_round < 1) return absl::InvalidArgumentError("eval_round must be >= 1");
   if (submit_window < 1) return absl::InvalidArgumentError("submit_window must be >= 1");
+  if (piece_steps < 0) return absl::InvalidArgumentError("piece_steps must be >= 0");
   return absl::OkStatus();
 }
 
@@ -105,6 +106,19 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
 
   const int num_envs = config.num_envs;
   const int64_t max_episodes = config.max_episodes;
+  const int piece_steps = config.evaluation ? 0 : config.piece_steps;
+  // Partial episodes: per environment, the key of its episode in progress and the transitions
+  // of it already sent (keys are unique within this process's stream).
+  std::vector<uint64_t> episode_key(num_envs, 0);
+  std::vector<int64_t> sent_steps(num_envs, 0);
+  uint64_t last_key = 0;
+  auto abandon_open = [&] {  // the episodes in progress get no further piece
+    for (int i = 0; i < num_envs; ++i) {
+      if (sent_steps[i] > 0) sink.Abandon(episode_key[i]);
+      sent_steps[i] = 0;
+      episode_key[i] = ++last_key;
+    }
+  };
   int64_t goals = 0;
   double return_sum = 0.0;
   Backoff backoff(config.seed, &stop, config.backoff);
@@ -149,6 +163,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     PolicyActor acting(policy, (*env)->opened(), config.exploration,
                        seeds::ActorExploration(config.seed, summary.sessions - 1));
     Collector collector(&acting, env->get());
+    abandon_open();  // fresh keys for the session's first episodes
     // An evaluation with a fixed number of episodes takes each environment's first ones
     // (short episodes are not over-counted); training takes the first to end.
     const int64_t left = max_episodes - summary.episodes;
@@ -171,12 +186,24 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
       }
       bool send_failed = false;
       for (const FinishedEpisode& f : finished) {
-        if (!f.counted) continue;
+        const int i = f.env;
+        const int64_t first = sent_steps[i];
+        const uint64_t key = episode_key[i];
+        episode_key[i] = ++last_key;
+        sent_steps[i] = 0;
+        if (!f.counted) {  // past the budget
+          if (first > 0) sink.Abandon(key);
+          continue;
+        }
         data.Clear();
-        EpisodeToProto(f.episode, &data);
+        if (piece_steps > 0) {
+          EpisodePieceToProto(f.episode, first, f.episode.length(), key, /*ends=*/true, &data);
+        } else {
+          EpisodeToProto(f.episode, &data);
+        }
         data.set_goal_scored(f.summary.goal);
         data.set_policy_version(f.policy_version);
-        sink.Add(data, f.episode.length());
+        sink.Add(data, f.episode.length() - first);
         ++summary.episodes;
         return_sum += f.summary.episode_return;
         goals += f.summary.goal;
@@ -195,9 +222,20 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
           while (!stop && absl::Now() < until) absl::SleepFor(absl::Milliseconds(100));
         }
       }
-      // The episodes that ended in this vector step travel in one request.
+      // The pieces of the episodes still in progress.
+      for (int i = 0; piece_steps > 0 && i < num_envs; ++i) {
+        const Episode& e = acting.episode_in_progress(i);
+        if (e.length() - sent_steps[i] < piece_steps) continue;
+        data.Clear();
+        EpisodePieceToProto(e, sent_steps[i], e.length(), episode_key[i], /*ends=*/false, &data);
+        data.set_policy_version(applied_version);
+        sink.Add(data, e.length() - sent_steps[i]);
+        sent_steps[i] = e.length();
+      }
+      // What this vector step produced travels in one request.
       if (send_failed || !sink.Send()) break;
     }
+    abandon_open();
   }
   sink.Send();  // anything built before a stop or a broken session
   // Wait for the acknowledgements of what is written (briefly after a stop).

@@ -1,8 +1,9 @@
 // The actor process's runtime without flags: sessions on env servers (round-robin, reconnect
 // with backoff), a CPU copy of the learner's policy refreshed between steps (PolicyWatcher),
-// exploration as the paper's, and finished episodes streamed to the learner (EpisodeSink).
-// The episodes in flight in a lost environment session are dropped (and counted); nothing
-// acknowledged is lost. mpdqn-actor is flag parsing around RunActor.
+// exploration as the paper's, and episodes streamed to the learner (EpisodeSink) in pieces as
+// they are played, or whole when they end. The episodes in flight in a lost environment session
+// are dropped (counted, and the learner told to forget their pieces); nothing acknowledged is
+// lost. mpdqn-actor is flag parsing around RunActor.
 #pragma once
 
 #include <atomic>
@@ -39,6 +40,11 @@ struct ActorConfig {
   absl::Duration eval_pause = absl::Seconds(5);
   int64_t max_episodes = 0;  // 0 = until stopped
   size_t submit_window = 4;  // requests in flight to the learner
+  // Training: each episode in progress goes to the learner in pieces of this many transitions
+  // as it is played (the last piece when it ends), so a one-step learner samples them at once,
+  // as the reference's per-step loop does; 0 = whole episodes when they end. Evaluation actors
+  // send whole episodes.
+  int piece_steps = 1;
   absl::Duration ack_timeout = absl::Seconds(90);
   absl::Duration env_connect_timeout = absl::Seconds(2);
   // How long to wait for the learner's acknowledgements at the end (after a stop: stop_flush).

@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "common/wire/episode_wire.h"
 #include "common/wire/status_wire.h"
 #include "spdlog/spdlog.h"
 
@@ -41,10 +42,17 @@ EpisodeSink::~EpisodeSink() {
 void EpisodeSink::Add(const v1::EpisodeData& episode, int64_t steps) {
   *batch_.request.add_episodes() = episode;
   batch_.steps += steps;
+  if (EndsEpisode(episode)) ++batch_.episodes;
+}
+
+void EpisodeSink::Abandon(uint64_t episode_key) {
+  batch_.request.add_abandoned_episodes(episode_key);
 }
 
 bool EpisodeSink::Send() {
-  if (batch_.request.episodes().empty()) return true;
+  if (batch_.request.episodes().empty() && batch_.request.abandoned_episodes().empty()) {
+    return true;
+  }
   Pending p = std::move(batch_);
   batch_ = Pending();
   p.request.set_actor_id(config_.actor_id);
@@ -63,13 +71,18 @@ bool EpisodeSink::Flush(absl::Time deadline) { return Drain(0, deadline, false);
 size_t EpisodeSink::unacknowledged() {
   absl::MutexLock lock(&mu_);
   size_t n = 0;
-  for (const Pending& p : pending_) n += p.request.episodes_size();
+  for (const Pending& p : pending_) n += static_cast<size_t>(p.episodes);
   return n;
 }
 
 size_t EpisodeSink::pending_requests() {
   absl::MutexLock lock(&mu_);
   return pending_.size();
+}
+
+uint64_t EpisodeSink::retried() {
+  absl::MutexLock lock(&mu_);
+  return retried_;
 }
 
 uint64_t EpisodeSink::rejected() {
@@ -162,12 +175,12 @@ void EpisodeSink::ReadAcks(Stream* stream) {
         break;
       }
       if (response.accepted()) {
-        accepted_episodes_ += p.request.episodes_size();
+        accepted_episodes_ += p.episodes;
         accepted_steps_ += p.steps;
         if (ack_log_fd_ >= 0) {
           const std::string line =
               absl::StrCat(config_.actor_id, " ", stream_id_, " ", p.request.sequence(), " ",
-                           p.request.episodes_size(), " ", p.steps, "\n");
+                           p.episodes, " ", p.steps, "\n");
           if (::write(ack_log_fd_, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
             spdlog::error("writing --ack_log failed");
           }
@@ -176,12 +189,17 @@ void EpisodeSink::ReadAcks(Stream* stream) {
                      static_cast<int>(absl::StatusCode::kDeadlineExceeded) ||
                  response.error().code() == static_cast<int>(absl::StatusCode::kUnavailable)) {
         // Back-pressure timeout, or a learner that could not store it now (shutting down, its
-        // journal not writable): queue it again (a new sequence number, at the end).
-        p.request.set_sequence(++sequence_);
-        pending_.push_back(std::move(p));
+        // journal not writable). The learner stores nothing written after it on this stream
+        // (it ends the stream), so it and the ones after it go out again in order, with their
+        // sequence numbers, on a new stream: the pieces of an episode keep their order.
+        pending_.push_front(std::move(p));
+        ++written_;
+        ++retried_;
+        broken_ = true;
+        return;
       } else {
-        rejected_ += p.request.episodes_size();
-        spdlog::warn("learner rejected {} episodes: {}", p.request.episodes_size(),
+        rejected_ += static_cast<uint64_t>(p.episodes);
+        spdlog::warn("learner rejected {} episodes: {}", p.episodes,
                      StatusFromProto(response.error()).ToString());
       }
     }

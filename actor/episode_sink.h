@@ -8,8 +8,10 @@
 // answering) — and the learner drops any it already accepted, so every episode is stored
 // exactly once. The window carries the learner's back-pressure: when it is full, Send waits.
 // A learner's DeadlineExceeded answer (its own back-pressure timeout) or Unavailable (shutting
-// down, or its episode journal not writable) queues the request again; any other refusal is
-// counted as rejected and logged.
+// down, or its episode journal not writable) is retried: the learner stores nothing written
+// after such a request on that stream, so the sink reconnects (with backoff) and writes it and
+// every later one again, in order — requests keep their order, and so do the pieces of a
+// partial episode. Any other refusal is counted as rejected and logged.
 #pragma once
 
 #include <atomic>
@@ -54,9 +56,13 @@ class EpisodeSink {
   EpisodeSink(const EpisodeSink&) = delete;
   EpisodeSink& operator=(const EpisodeSink&) = delete;
 
-  // Adds one finished episode of `steps` steps to the request being built.
+  // Adds one finished episode, or one piece of an episode, of `steps` steps to the request
+  // being built.
   void Add(const v1::EpisodeData& episode, int64_t steps);
-  // Queues the request built so far (if it holds any episode) and writes it, waiting while
+  // Tells the learner, with the request being built, that the partial episode `episode_key`
+  // gets no further piece.
+  void Abandon(uint64_t episode_key);
+  // Queues the request built so far (if it holds anything) and writes it, waiting while
   // `window` requests are unacknowledged. Returns false only when stopping.
   bool Send();
   // Waits until every queued request is acknowledged (also after a stop signal); false at
@@ -69,6 +75,8 @@ class EpisodeSink {
   // Requests written (or queued) but not acknowledged.
   size_t pending_requests();
   uint64_t rejected();
+  // Requests the learner asked to be written again (back-pressure, a journal not writable).
+  uint64_t retried();
   // Episodes and steps the learner accepted.
   std::pair<int64_t, int64_t> accepted();
   // Streams opened so far (1 + reconnects).
@@ -78,6 +86,7 @@ class EpisodeSink {
   struct Pending {
     v1::SubmitEpisodesRequest request;
     int64_t steps = 0;
+    int64_t episodes = 0;  // that the request completes (whole, or last pieces)
   };
   using Stream =
       grpc::ClientReaderWriter<v1::SubmitEpisodesRequest, v1::SubmitEpisodesResponse>;
@@ -109,6 +118,7 @@ class EpisodeSink {
   bool broken_ ABSL_GUARDED_BY(mu_) = false;
   absl::Time last_progress_ ABSL_GUARDED_BY(mu_);  // last acknowledgement or (re)connect
   uint64_t rejected_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t retried_ ABSL_GUARDED_BY(mu_) = 0;
   int64_t accepted_episodes_ ABSL_GUARDED_BY(mu_) = 0;
   int64_t accepted_steps_ ABSL_GUARDED_BY(mu_) = 0;
 };

@@ -99,6 +99,15 @@ absl::Status ReplayMemory::InsertTransition(const Episode& e, int64_t t, bool en
   return absl::OkStatus();
 }
 
+void ReplayMemory::InsertSteps(const CheckedEpisode& checked, bool ended) {
+  MPDQN_CHECK(checked.checker_ == &checker_);
+  const Episode& e = checked.episode();
+  const int64_t n = e.length();
+  for (int64_t t = 0; t < n; ++t) {
+    Store(e, t, ended && t == n - 1 && (e.terminal || config_.truncation_as_terminal), 0.0);
+  }
+}
+
 void ReplayMemory::Store(const Episode& e, int64_t t, bool terminal, double mc_return) {
   const int s = config_.observation_size, p = config_.parameter_size, k = config_.score_size;
   const int64_t i = next_;

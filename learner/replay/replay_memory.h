@@ -96,6 +96,11 @@ class ReplayMemory {
   // stored as 0, so this is only for one-step targets (β = 0). Transition t is checked against
   // limits() (ValidateTransition), nothing stored if it fails.
   absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
+  // Appends every transition of a checked piece of an episode (SubmitEpisodes pieces) as it
+  // arrives, with Monte-Carlo returns of 0 (one-step targets only, as InsertTransition).
+  // `ended`: the piece is the episode's last (its `terminal` flag then applies to its last
+  // transition).
+  void InsertSteps(const CheckedEpisode& piece, bool ended);
 
   int64_t size() const { return size_; }
   int64_t capacity() const { return config_.capacity; }

@@ -32,6 +32,11 @@ absl::Status LearnerConfig::Validate() const {
   if (checkpoint_every < 0 || keep_checkpoints < 1) {
     return absl::InvalidArgumentError("checkpoint_every must be >= 0 and keep_checkpoints >= 1");
   }
+  if (per_step && core.agent.beta != 0.0) {
+    return absl::InvalidArgumentError(
+        "per-step insertion needs one-step targets (beta = 0): a transition's Monte-Carlo "
+        "return is known only when its episode ends");
+  }
   return absl::OkStatus();
 }
 
@@ -39,7 +44,9 @@ Learner::Learner(const LearnerConfig& config, torch::Device device)
     : config_(config),
       device_(device),
       checkpoints_(config.checkpoint_dir, config.keep_checkpoints),
-      core_(std::make_unique<LearnerCore>(config.core, device)) {
+      core_(std::make_unique<LearnerCore>(config.core, device)),
+      open_episodes_(OpenEpisodesConfig{config.core.replay.max_episode_length,
+                                        /*keep_transitions=*/!config.per_step}) {
   MPDQN_CHECK_OK(config.Validate());
   absl::MutexLock lock(&core_mu_);
   checker_ = &core_->replay().checker();
@@ -142,11 +149,23 @@ absl::Status Learner::Submit(const std::string& actor_id,
     return absl::InvalidArgumentError(
         absl::StrCat("actor_id is ", actor_id.size(), " bytes; at most ", kMaxActorIdBytes));
   }
-  if (data.empty() || data.size() > kMaxEpisodesPerRequest) {
+  const int abandoned = request.abandoned_episodes_size();
+  if ((data.empty() && abandoned == 0) || data.size() > kMaxEpisodesPerRequest ||
+      abandoned > kMaxAbandonedPerRequest) {
     CountError("request_size");
-    return absl::InvalidArgumentError(absl::StrCat("a request carries 1 to ",
-                                                   kMaxEpisodesPerRequest, " episodes, got ",
-                                                   data.size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "a request carries 1 to ", kMaxEpisodesPerRequest, " episodes (0 with abandoned "
+        "episodes) and at most ", kMaxAbandonedPerRequest, " abandoned episodes, got ",
+        data.size(), " and ", abandoned));
+  }
+  if (evaluation) {
+    for (int i = 0; i < data.size(); ++i) {
+      if (data[i].episode_key() != 0 || abandoned > 0) {
+        CountError("episode_piece");
+        return absl::InvalidArgumentError(absl::StrCat(
+            "episode ", i, ": evaluation requests carry whole episodes only"));
+      }
+    }
   }
   std::vector<Episode> episodes;
   std::vector<CheckedEpisode> checked;
@@ -201,6 +220,14 @@ absl::Status Learner::Submit(const std::string& actor_id,
       return absl::OkStatus();  // accepted before; its acknowledgement was lost
     }
   }
+  {
+    std::string kind;
+    if (absl::Status s = open_episodes_.Check(actor_id, stream_id, data, episodes, &kind);
+        !s.ok()) {
+      CountError(kind);
+      return s;
+    }
+  }
   if (journal_) {
     absl::Status written;
     if (request.actor_id() == actor_id) {
@@ -245,29 +272,69 @@ absl::Status Learner::CheckEpisodes(const google::protobuf::RepeatedPtrField<v1:
 void Learner::Store(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
                     const std::vector<Episode>& episodes,
                     const std::vector<CheckedEpisode>& checked) {
-  for (const CheckedEpisode& episode : checked) core_->Insert(episode);  // all or none
-  CountStored(actor_id, request, episodes);
+  const uint64_t stream = request.stream_id();
+  if (stream != 0) open_episodes_.UseStream(actor_id, stream);
+  for (uint64_t key : request.abandoned_episodes()) open_episodes_.Abandon(actor_id, stream, key);
+  std::vector<Stored> stored(episodes.size());
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const v1::EpisodeData& d = request.episodes(static_cast<int>(i));
+    Stored& out = stored[i];
+    out.steps = episodes[i].length();
+    out.goal = d.goal_scored();
+    out.policy_version = d.policy_version();
+    if (d.episode_key() == 0) {  // a whole episode
+      core_->Insert(checked[i]);
+      out.ends = out.whole = true;
+      out.length = episodes[i].length();
+      out.episode_return = episodes[i].undiscounted_return();
+      continue;
+    }
+    OpenEpisodes::Added added = open_episodes_.Add(actor_id, stream, d, episodes[i]);
+    out.ends = added.ends;
+    out.whole = added.whole;
+    out.length = added.length;
+    out.episode_return = added.episode_return;
+    if (config_.per_step) {
+      core_->InsertSteps(checked[i], added.ends);  // sampleable at once
+    } else if (added.ends) {
+      // The whole episode (its known tail, after a restart) with its Monte-Carlo returns. Its
+      // pieces passed the checker and the length limit, so it does too.
+      auto whole = checker_->Check(added.assembled);
+      if (whole.ok()) {
+        core_->Insert(*whole);
+      } else {
+        CountError("episode_assembled");
+        spdlog::error("{}: an assembled episode failed its check: {}", actor_id,
+                      whole.status().ToString());
+      }
+    }
+  }
+  open_episode_count_ = static_cast<int64_t>(open_episodes_.open());
+  CountStored(actor_id, stored);
 }
 
-void Learner::CountStored(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
-                          const std::vector<Episode>& episodes) {
-  int64_t steps = 0;
-  for (const Episode& episode : episodes) steps += episode.length();
-  global_episodes_ += static_cast<uint64_t>(episodes.size());
-  episodes_rate_.Add(episodes.size());
+void Learner::CountStored(const std::string& actor_id, const std::vector<Stored>& stored) {
+  int64_t steps = 0, ended = 0;
+  for (const Stored& s : stored) {
+    steps += s.steps;
+    ended += s.ends;
+  }
+  global_episodes_ += static_cast<uint64_t>(ended);
+  episodes_rate_.Add(static_cast<uint64_t>(ended));
   steps_rate_.Add(static_cast<uint64_t>(steps));
   absl::MutexLock lock(&stats_mu_);
   ActorInfo& a = actors_[actor_id];
   a.last_seen = absl::Now();
   a.evaluation = false;
-  for (size_t i = 0; i < episodes.size(); ++i) {
-    const Episode& episode = episodes[i];
+  steps_received_ += static_cast<uint64_t>(steps);
+  a.steps += static_cast<uint64_t>(steps);
+  for (const Stored& s : stored) {
+    a.last_version = s.policy_version;
+    if (!s.ends) continue;
     a.episodes += 1;
-    a.steps += episode.length();
-    a.last_version = request.episodes(static_cast<int>(i)).policy_version();
-    steps_received_ += episode.length();
-    recent_train_.Add(episode.undiscounted_return(), request.episodes(static_cast<int>(i)).goal_scored(),
-                      episode.length());
+    // An episode whose first pieces were not seen (stored before a restart) has no known
+    // return: it is counted, not scored.
+    if (s.whole) recent_train_.Add(s.episode_return, s.goal, static_cast<int>(s.length));
   }
 }
 
@@ -307,6 +374,7 @@ void Learner::FillStatus(v1::LearnerStatusResponse* out) {
   out->set_episodes_received(global_episodes());
   out->set_epsilon(epsilon());
   out->set_resident_memory_bytes(ResidentBytes());
+  out->set_open_episodes(static_cast<uint64_t>(open_episode_count_.load()));
   absl::MutexLock lock(&stats_mu_);
   out->set_steps_received(steps_received_);
   const absl::Time now = absl::Now();
@@ -451,7 +519,9 @@ absl::Status Learner::Resume() {
       std::vector<Episode> episodes;
       std::vector<CheckedEpisode> checked;
       std::string kind;
-      if (absl::Status s = CheckEpisodes(r.episodes(), &episodes, &checked, &kind); !s.ok()) {
+      absl::Status s = CheckEpisodes(r.episodes(), &episodes, &checked, &kind);
+      if (s.ok()) s = open_episodes_.Check(r.actor_id(), r.stream_id(), r.episodes(), episodes, &kind);
+      if (!s.ok()) {
         return absl::DataLossError(absl::StrCat("episode journal request ", index, " ",
                                                 s.message(), " (written by another preset?)"));
       }

@@ -20,6 +20,7 @@
 #include "common/rate_meter.h"
 #include "learner/service/checkpoint_store.h"
 #include "learner/service/episode_journal.h"
+#include "learner/service/open_episodes.h"
 #include "learner/training/learner_core.h"
 #include "mpdqn/v1/learner_service.pb.h"
 
@@ -41,6 +42,11 @@ struct LearnerConfig {
   // machine, not only the process).
   bool journal = true;
   bool journal_fsync = false;
+  // The pieces of partial episodes (learner_service.proto): true inserts every transition as
+  // it arrives (the reference's per-step loop; one-step targets, beta = 0, only); false
+  // assembles each episode and inserts it when its last piece arrives (the preset's
+  // replay_insert, as in mpdqn-train). Whole episodes are inserted whole either way.
+  bool per_step = false;
   absl::Status Validate() const;
 };
 
@@ -82,6 +88,7 @@ class Learner {
   static constexpr int kMaxEpisodesPerRequest = 4096;
   static constexpr size_t kMaxActorIdBytes = 128;
   static constexpr size_t kMaxActors = 4096;  // distinct actor ids tracked in status
+  static constexpr int kMaxAbandonedPerRequest = 4096;
   // A training request is appended to the journal (when there is one) before it is stored;
   // if that fails it is refused (Unavailable: the actor resends it).
   absl::Status Submit(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
@@ -113,13 +120,20 @@ class Learner {
   absl::Status CheckEpisodes(const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
                              std::vector<Episode>* episodes,
                              std::vector<CheckedEpisode>* checked, std::string* kind) const;
-  // Inserts a checked request's episodes (all of them) and counts them in the status figures.
+  // Inserts a checked request's episodes and pieces (all of them; a piece as the preset's
+  // replay_insert says) and counts them in the status figures.
   void Store(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
              const std::vector<Episode>& episodes, const std::vector<CheckedEpisode>& checked)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
-  // Counts one stored training request in the status figures.
-  void CountStored(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
-                   const std::vector<Episode>& episodes);
+  // What one stored episode or piece adds to the status figures.
+  struct Stored {
+    int64_t steps = 0;
+    bool ends = false, whole = false, goal = false;
+    int64_t length = 0;
+    double episode_return = 0.0;
+    uint64_t policy_version = 0;
+  };
+  void CountStored(const std::string& actor_id, const std::vector<Stored>& stored);
 
   const LearnerConfig config_;
   const torch::Device device_;
@@ -144,6 +158,8 @@ class Learner {
   std::map<std::string, std::pair<uint64_t, uint64_t>> accepted_sequence_
       ABSL_GUARDED_BY(core_mu_);
   std::unique_ptr<EpisodeJournal> journal_ ABSL_GUARDED_BY(core_mu_);
+  OpenEpisodes open_episodes_ ABSL_GUARDED_BY(core_mu_);
+  std::atomic<int64_t> open_episode_count_{0};
   bool opened_ = false;  // Resume or StartFresh ran
   struct Figures {
     std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};

@@ -139,6 +139,7 @@ absl::Status Run() {
   config.keep_checkpoints = absl::GetFlag(FLAGS_keep_checkpoints);
   config.journal = absl::GetFlag(FLAGS_journal);
   config.journal_fsync = absl::GetFlag(FLAGS_journal_fsync);
+  config.per_step = trainer.per_step;
   RETURN_IF_ERROR(config.Validate());
   learner::Learner learner(config, device);
   if (absl::GetFlag(FLAGS_resume) || absl::GetFlag(FLAGS_resume_if_any)) {

@@ -29,6 +29,15 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     if (!s.ok()) StatusToProto(s, response.mutable_error());
     response.set_global_episodes(learner_->global_episodes());
     if (!stream->Write(response)) break;
+    if (absl::IsDeadlineExceeded(s) || absl::IsUnavailable(s)) {
+      // Nothing written after a request that was not stored is stored on this stream, so an
+      // actor that writes the unacknowledged requests again on a new stream keeps their order
+      // (the pieces of a partial episode must arrive in order).
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          "request " + std::to_string(request.sequence()) +
+                              " was not stored: write it and the later ones again on a new "
+                              "stream");
+    }
   }
   return grpc::Status::OK;
 }

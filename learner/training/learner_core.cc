@@ -68,6 +68,13 @@ absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bo
   return absl::OkStatus();
 }
 
+void LearnerCore::InsertSteps(const CheckedEpisode& piece, bool ended) {
+  MPDQN_CHECK(config_.agent.beta == 0.0);  // LearnerConfig::Validate refuses per_step otherwise
+  const int64_t before = replay_.inserted_total();
+  replay_.InsertSteps(piece, ended);
+  limiter_.Inserted(replay_.inserted_total() - before);
+}
+
 int64_t LearnerCore::UpdatesOwed() const {
   return replay_.size() > 0 ? limiter_.UpdatesOwed() : 0;
 }

@@ -44,6 +44,9 @@ class LearnerCore {
   void Insert(const CheckedEpisode& episode);
   // The per-step path (one-step targets only): transition t of an episode, as it happens.
   absl::Status InsertTransition(const Episode& episode, int64_t t, bool ended);
+  // The same for every transition of a checked piece of an episode (the learner service's
+  // partial episodes); the config must have beta = 0.
+  void InsertSteps(const CheckedEpisode& piece, bool ended);
   // Updates the rate limiter allows now (free-running: 1 whenever the threshold is met); 0
   // while the replay is empty.
   int64_t UpdatesOwed() const;

@@ -19,6 +19,7 @@
 #include "common/wire/policy_wire.h"
 #include "common/wire/status_wire.h"
 #include "env_server/env_service.h"
+#include "learner/service/open_episodes.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 
 namespace mpdqn::actor {
@@ -82,7 +83,10 @@ class FakeLearner final : public v1::LearnerService::Service {
           } else {
             known = request.sequence();
             stored_.insert({request.stream_id(), request.sequence()});
-            for (const v1::EpisodeData& e : request.episodes()) episodes_.push_back(e);
+            requests_.push_back(request);
+            for (const v1::EpisodeData& e : request.episodes()) {
+              if (EndsEpisode(e)) episodes_.push_back(e);
+            }
           }
         }
       }
@@ -153,9 +157,15 @@ class FakeLearner final : public v1::LearnerService::Service {
     absl::MutexLock lock(&mu_);
     return received_;
   }
+  // Whole episodes and last pieces stored.
   std::vector<v1::EpisodeData> episodes() {
     absl::MutexLock lock(&mu_);
     return episodes_;
+  }
+  // The requests stored, in order.
+  std::vector<v1::SubmitEpisodesRequest> requests() {
+    absl::MutexLock lock(&mu_);
+    return requests_;
   }
   size_t stored() {
     absl::MutexLock lock(&mu_);
@@ -172,6 +182,7 @@ class FakeLearner final : public v1::LearnerService::Service {
   std::set<std::pair<uint64_t, uint64_t>> stored_;
   std::map<uint64_t, uint64_t> last_;
   std::vector<v1::EpisodeData> episodes_;
+  std::vector<v1::SubmitEpisodesRequest> requests_;
   int duplicates_ = 0, break_after_ = 0;
   bool store_on_break_ = false, end_watch_ = false, has_policy_ = false;
   absl::Status refuse_once_;
@@ -480,59 +491,108 @@ ActorConfig RuntimeConfig(const Served& learner, const Served& env) {
 
 // The actor loop through an env server that goes away and comes back on the same port, with
 // the learner publishing new weights while episodes are in progress: episodes keep flowing,
-// every one is valid for Platform and stored once, and the policy version they carry follows
-// the learner's.
+// sent in pieces as they are played (or whole, piece_steps = 0); the pieces of every episode
+// arrive in order and assemble (through the learner's own OpenEpisodes) into episodes valid for
+// Platform, each stored once; the episodes of the lost session and those in progress at the stop
+// are abandoned; the policy version they carry follows the learner's.
 TEST(RunActor, KeepsTrainingThroughAnEnvServerRestartAndPolicyUpdates) {
-  FakeLearner learner;
-  Served learner_served = Serve(&learner);
-  nets::PolicyNetworks published(PlatformNetworks());
-  learner.PublishNetworks(1, published, 1.0);
-  EnvServiceImpl env_service({});
-  Served env = Serve(&env_service);
-  const int env_port = env.port;
-  std::atomic<bool> stop{false};
-  ActorFigures figures;
-  absl::StatusOr<ActorSummary> summary;
-  std::thread actor([&] { summary = RunActor(RuntimeConfig(learner_served, env), stop, &figures); });
-  ASSERT_TRUE(WaitFor([&] { return learner.episodes().size() >= 20; }));
-  learner.PublishNetworks(2, published, 1.0);  // mid-episode for most environments
-  env.server->Shutdown(std::chrono::system_clock::now());
-  env.server->Wait();
-  const size_t before_restart = learner.episodes().size();
-  absl::SleepFor(absl::Milliseconds(300));
-  EnvServiceImpl env_service2({});
-  Served env2 = Serve(&env_service2, env_port);
-  ASSERT_EQ(env2.port, env_port);
-  ASSERT_TRUE(WaitFor([&] { return learner.episodes().size() >= before_restart + 20; }));
-  stop = true;
-  actor.join();
-  ASSERT_TRUE(summary.ok()) << summary.status();
-  EXPECT_GE(summary->sessions, 2);
-  EXPECT_GE(summary->dropped, 4);  // the restart cost the episodes in flight
-  const auto episodes = learner.episodes();
-  EXPECT_EQ(summary->accepted_episodes, static_cast<int64_t>(episodes.size()));
-  EXPECT_EQ(summary->unacknowledged, 0u);
-  EXPECT_EQ(learner.duplicates(), 0);
-  EpisodeLimits limits;
-  limits.observation_size = 9;
-  limits.parameter_size = 3;
-  limits.num_actions = 3;
-  limits.max_length = 200;
-  uint64_t last_version = 0;
-  std::set<uint64_t> versions;
-  for (const v1::EpisodeData& e : episodes) {
-    std::string kind;
-    EXPECT_TRUE(ValidateEpisode(EpisodeFromProto(e), limits, &kind).ok()) << kind;
-    EXPECT_GE(e.policy_version(), last_version);
-    last_version = e.policy_version();
-    versions.insert(e.policy_version());
+  for (int piece_steps : {1, 3, 0}) {
+    SCOPED_TRACE(absl::StrCat("piece_steps ", piece_steps));
+    FakeLearner learner;
+    Served learner_served = Serve(&learner);
+    nets::PolicyNetworks published(PlatformNetworks());
+    learner.PublishNetworks(1, published, 1.0);
+    EnvServiceImpl env_service({});
+    Served env = Serve(&env_service);
+    const int env_port = env.port;
+    std::atomic<bool> stop{false};
+    ActorFigures figures;
+    absl::StatusOr<ActorSummary> summary;
+    ActorConfig config = RuntimeConfig(learner_served, env);
+    config.piece_steps = piece_steps;
+    std::thread actor([&] { summary = RunActor(config, stop, &figures); });
+    ASSERT_TRUE(WaitFor([&] { return learner.episodes().size() >= 20; }));
+    learner.PublishNetworks(2, published, 1.0);  // mid-episode for most environments
+    env.server->Shutdown(std::chrono::system_clock::now());
+    env.server->Wait();
+    const size_t before_restart = learner.episodes().size();
+    absl::SleepFor(absl::Milliseconds(300));
+    EnvServiceImpl env_service2({});
+    Served env2 = Serve(&env_service2, env_port);
+    ASSERT_EQ(env2.port, env_port);
+    ASSERT_TRUE(WaitFor([&] { return learner.episodes().size() >= before_restart + 20; }));
+    stop = true;
+    actor.join();
+    ASSERT_TRUE(summary.ok()) << summary.status();
+    EXPECT_GE(summary->sessions, 2);
+    EXPECT_GE(summary->dropped, 4);  // the restart cost the episodes in flight
+    EXPECT_EQ(summary->accepted_episodes, static_cast<int64_t>(learner.episodes().size()));
+    EXPECT_EQ(summary->unacknowledged, 0u);
+    EXPECT_EQ(learner.duplicates(), 0);
+    EpisodeLimits limits;
+    limits.observation_size = 9;
+    limits.parameter_size = 3;
+    limits.num_actions = 3;
+    limits.max_length = 200;
+    learner::OpenEpisodes open({200, /*keep_transitions=*/true});
+    int64_t assembled = 0, pieces = 0, abandoned = 0, steps = 0;
+    uint64_t last_version = 0;
+    std::set<uint64_t> versions;
+    for (const v1::SubmitEpisodesRequest& r : learner.requests()) {
+      std::vector<Episode> converted;
+      for (const v1::EpisodeData& d : r.episodes()) {
+        converted.push_back(EpisodeFromProto(d));
+        std::string kind;
+        EXPECT_TRUE(ValidateEpisode(converted.back(), limits, &kind).ok()) << kind;
+        EXPECT_EQ(d.episode_key() != 0, piece_steps > 0);
+        EXPECT_GE(d.policy_version(), last_version);
+        last_version = d.policy_version();
+        versions.insert(d.policy_version());
+        steps += converted.back().length();
+      }
+      std::string kind;
+      ASSERT_TRUE(open.Check(r.actor_id(), r.stream_id(), r.episodes(), converted, &kind).ok());
+      open.UseStream(r.actor_id(), r.stream_id());
+      for (uint64_t key : r.abandoned_episodes()) {
+        open.Abandon(r.actor_id(), r.stream_id(), key);
+        ++abandoned;
+      }
+      for (int i = 0; i < r.episodes_size(); ++i) {
+        const v1::EpisodeData& d = r.episodes(i);
+        if (d.episode_key() == 0) {
+          ++assembled;
+          continue;
+        }
+        ++pieces;
+        if (piece_steps > 0 && d.continues()) EXPECT_EQ(d.actions_size(), piece_steps);
+        learner::OpenEpisodes::Added a = open.Add(r.actor_id(), r.stream_id(), d, converted[i]);
+        if (!a.ends) continue;
+        ++assembled;
+        EXPECT_TRUE(a.whole);
+        std::string whole_kind;
+        EXPECT_TRUE(ValidateEpisode(a.assembled, limits, &whole_kind).ok()) << whole_kind;
+      }
+    }
+    EXPECT_EQ(assembled, summary->accepted_episodes);
+    EXPECT_EQ(steps, summary->accepted_steps);
+    EXPECT_EQ(open.open(), 0u) << "every episode ended or was abandoned";
+    EXPECT_EQ(open.tails(), 0u);
+    if (piece_steps > 0) {
+      EXPECT_GT(pieces, assembled);
+      // Abandoned: the lost session's and the stop's episodes in progress that had sent a
+      // piece (open() == 0 above says none was forgotten).
+      EXPECT_LE(abandoned, summary->dropped + 2 * config.num_envs);
+    } else {
+      EXPECT_EQ(pieces, 0);
+      EXPECT_EQ(abandoned, 0);
+    }
+    EXPECT_EQ(versions, (std::set<uint64_t>{1, 2}));
+    v1::ActorStatusResponse status;
+    figures.Fill(&status);
+    EXPECT_EQ(status.sessions_opened(), summary->sessions);
+    EXPECT_EQ(status.episodes_submitted(), summary->accepted_episodes);
+    EXPECT_EQ(status.policy_version(), 2u);
   }
-  EXPECT_EQ(versions, (std::set<uint64_t>{1, 2}));
-  v1::ActorStatusResponse status;
-  figures.Fill(&status);
-  EXPECT_EQ(status.sessions_opened(), summary->sessions);
-  EXPECT_EQ(status.episodes_submitted(), summary->accepted_episodes);
-  EXPECT_EQ(status.policy_version(), 2u);
 }
 
 // An evaluation actor with max_episodes submits exactly that many, flagged as evaluation.

@@ -27,6 +27,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "common/grpc/grpc_util.h"
+#include "common/wire/episode_wire.h"
 #include "learner/service/episode_journal.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 #include "tests/testing/process.h"
@@ -57,9 +58,13 @@ JournalContents ReadJournal(const std::string& dir) {
   j.status = learner::EpisodeJournal::Read(dir, [&](uint64_t, const v1::SubmitEpisodesRequest& r) {
     const Key key{r.actor_id(), r.stream_id(), r.sequence()};
     ++j.times[key];
-    j.episodes[key] = r.episodes_size();
-    j.total_episodes += r.episodes_size();
-    for (const auto& e : r.episodes()) j.total_steps += e.actions_size();
+    int64_t ended = 0;  // whole episodes and last pieces: the episodes the request completes
+    for (const auto& e : r.episodes()) {
+      j.total_steps += e.actions_size();
+      ended += EndsEpisode(e);
+    }
+    j.episodes[key] = ended;
+    j.total_episodes += ended;
     return absl::OkStatus();
   });
   return j;

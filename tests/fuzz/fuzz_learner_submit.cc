@@ -14,6 +14,7 @@
 #include "google/protobuf/stubs/logging.h"
 
 #include "common/nets/runtime.h"
+#include "common/wire/episode_wire.h"
 #include "learner/service/learner.h"
 #include "learner/training/preset.h"
 #include "spdlog/spdlog.h"
@@ -79,12 +80,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint64_t before = learner->global_episodes();
   const std::string actor = request.actor_id().empty() ? "peer" : request.actor_id();
   const absl::Status s = learner->Submit(actor, request, absl::ZeroDuration());
+  // Whole episodes and last pieces complete an episode; other pieces only add steps.
+  uint64_t ended = 0;
+  for (const auto& e : request.episodes()) ended += mpdqn::EndsEpisode(e);
   if (s.ok()) {
-    Require(request.evaluation() || learner->global_episodes() == before + request.episodes_size());
+    Require(request.evaluation() || learner->global_episodes() == before + ended);
     // Again with the same (stream, sequence): a resend, acknowledged but not stored again.
     if (request.stream_id() != 0 && !request.evaluation()) {
       Require(learner->Submit(actor, request, absl::ZeroDuration()).ok());
-      Require(learner->global_episodes() == before + request.episodes_size());
+      Require(learner->global_episodes() == before + ended);
+    }
+    // The next request of the stream repeats the pieces: a piece that continues an episode
+    // must now follow it, so it is refused unless its episode ended; nothing is half stored.
+    if (request.stream_id() != 0 && !request.evaluation()) {
+      mpdqn::v1::SubmitEpisodesRequest next = request;
+      next.set_sequence(request.sequence() + 1);
+      const uint64_t at = learner->global_episodes();
+      const absl::Status n = learner->Submit(actor, next, absl::ZeroDuration());
+      Require(n.ok() ? learner->global_episodes() == at + ended : learner->global_episodes() == at);
     }
   } else {
     Require(learner->global_episodes() == before);

@@ -77,6 +77,22 @@ std::string Submission(char selector, const mpdqn::Episode& e, int copies) {
   return std::string(1, selector) + r.SerializeAsString();
 }
 
+// One request with an episode's pieces (cut at `cuts`) of episode keys 1.., and a whole one.
+std::string PieceSubmission(char selector, const mpdqn::Episode& e, std::vector<int> cuts) {
+  mpdqn::v1::SubmitEpisodesRequest r;
+  r.set_actor_id("seed");
+  r.set_sequence(1);
+  r.set_stream_id(5);
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    mpdqn::EpisodePieceToProto(e, cuts[i], cuts[i + 1], 1, cuts[i + 1] == e.length(),
+                               r.add_episodes());
+  }
+  mpdqn::EpisodePieceToProto(e, 0, 3, 2, false, r.add_episodes());  // stays open
+  r.add_abandoned_episodes(3);
+  mpdqn::EpisodeToProto(e, r.add_episodes());
+  return std::string(1, selector) + r.SerializeAsString();
+}
+
 std::string Floats(const std::vector<float>& v) {
   std::string out(v.size() * 4, '\0');
   std::memcpy(out.data(), v.data(), out.size());
@@ -106,6 +122,8 @@ int main(int argc, char** argv) {
   Write(learner, "pdqn", Submission(1, MakeEpisode(9, 3, 0, 7), 3));
   Write(learner, "spdqn", Submission(2, MakeEpisode(9, 3, 0, 9), 2));
   Write(learner, "paddpg", Submission(3, MakeEpisode(9, 3, 3, 12), 2));
+  Write(learner, "mpdqn_pieces", PieceSubmission(0, MakeEpisode(9, 3, 0, 12), {0, 2, 7, 12}));
+  Write(learner, "pdqn_pieces", PieceSubmission(1, MakeEpisode(9, 3, 0, 8), {0, 5, 8}));
   const fs::path config = corpus / "fuzz_config";
   for (const auto& entry : fs::directory_iterator(configs)) {
     if (entry.path().extension() != ".conf") continue;

@@ -17,40 +17,12 @@
 #include "learner/service/episode_journal.h"
 #include "learner/service/learner.h"
 #include "learner/training/preset.h"
+#include "tests/learner/learner_test_util.h"
 
 namespace mpdqn::learner {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir : public ::testing::Test {
- protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/mpdqn-journal-test-XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::vector<fs::path> Files(const std::string& dir) const {
-    std::vector<fs::path> out;
-    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-  std::string dir_;
-};
-
-Episode PlatformEpisode(int length, float value) {
-  Episode e;
-  e.observation_size = 9;
-  e.parameter_size = 3;
-  e.observations.assign(static_cast<size_t>(length + 1) * 9, value);
-  for (int t = 0; t < length; ++t) e.actions.push_back(t % 3);
-  e.params.assign(static_cast<size_t>(length) * 3, 0.25f);
-  e.rewards.assign(static_cast<size_t>(length), 0.05);
-  e.terminal = true;
-  return e;
-}
 
 v1::SubmitEpisodesRequest Request(const std::string& actor, uint64_t stream, uint64_t sequence,
                                   int episodes, int length = 4) {
@@ -181,32 +153,6 @@ TEST_F(TempDir, JournalDropBeforeKeepsEveryFileWithANeededRecord) {
   EXPECT_GT(seen.front().first, 0u) << "files wholly before it are gone";
   EXPECT_LT(Files(dir_).size(), before);
   EXPECT_EQ(seen.back().first, 11u);
-}
-
-// A Platform MP-DQN learner with small settings; nothing but the learner (no server).
-LearnerConfig SmallLearner(const std::string& checkpoint_dir) {
-  auto options = LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/platform_mpdqn.conf");
-  EXPECT_TRUE(options.ok());
-  EXPECT_TRUE(ApplyOverrides("batch_size=8,initial_memory_threshold=16,seed=3", &*options).ok());
-  v1::DomainSpec spec;
-  spec.set_id("platform-v1");
-  spec.set_observation_size(9);
-  spec.set_parameter_size(3);
-  spec.set_max_episode_steps(200);
-  for (int a = 0; a < 3; ++a) {
-    v1::ParameterSpec* p = spec.add_actions()->add_parameters();
-    p->set_low(-1);
-    p->set_high(1);
-  }
-  auto preset = PresetFrom(*options, spec);
-  EXPECT_TRUE(preset.ok()) << preset.status();
-  LearnerConfig c;
-  c.core = preset->core;
-  c.epsilon = preset->exploration.epsilon;
-  c.domain = "platform";
-  c.checkpoint_dir = checkpoint_dir;
-  c.publish_every = 10;
-  return c;
 }
 
 uint64_t StepsReceived(Learner& l) {

@@ -78,6 +78,13 @@ TEST(Trainer, FollowsTheReferenceOrderOfEvents) {
     auto trainer = Trainer::Create(*config, torch::kCPU).value();
     int64_t transitions = 0, seen = 0;
     const LearnerCore& core = trainer->core();
+    // One environment: action n is chosen after n − 1 steps. The reference chooses it before
+    // the transition of step n − 1 is stored and updated on, except an episode's first action,
+    // which comes after its predecessor's last transition and that transition's update.
+    std::vector<std::pair<int64_t, int64_t>> at_act;  // (transitions stored, updates)
+    std::vector<bool> step_ended;                      // per step, in order
+    auto on_act = [&] { at_act.emplace_back(core.transitions_inserted(), core.updates()); };
+    auto on_transition = [&](const Episode&, int64_t, bool ended) { step_ended.push_back(ended); };
     auto on_episode = [&](const EpisodeRecord& r) {
       ++seen;
       transitions += r.length;
@@ -87,8 +94,17 @@ TEST(Trainer, FollowsTheReferenceOrderOfEvents) {
       EXPECT_EQ(core.updates(), std::max<int64_t>(0, transitions - 200 + 1))
           << insert << " episode " << r.index;
     };
-    ASSERT_TRUE(trainer->Train(1e9, nullptr, {}, on_episode).ok());
+    ASSERT_TRUE(trainer->Train(1e9, nullptr, {}, on_episode, on_transition, on_act).ok());
     EXPECT_EQ(seen, 150);
+    if (std::string(insert) == "auto") {
+      ASSERT_EQ(static_cast<int64_t>(step_ended.size()), transitions);
+      ASSERT_EQ(static_cast<int64_t>(at_act.size()), transitions);  // no action after the last
+      for (size_t n = 2; n <= at_act.size(); ++n) {
+        const int64_t stored = step_ended[n - 2] ? n - 1 : n - 2;
+        EXPECT_EQ(at_act[n - 1].first, stored) << "action " << n;
+        EXPECT_EQ(at_act[n - 1].second, std::max<int64_t>(0, stored - 200 + 1)) << "action " << n;
+      }
+    }
     EXPECT_GT(core.updates(), 0);
   }
   // Per-step insertion cannot serve mixed n-step targets (their returns need the whole episode).

@@ -56,7 +56,8 @@ absl::Status Trainer::Train(
     double progress_every_s, const std::function<void(const TrainProgress&)>& on_progress,
     const std::function<void(const TrainProgress&, const actor::EvaluationResult&)>& on_eval,
     const std::function<void(const EpisodeRecord&)>& on_episode,
-    const std::function<void(const Episode&, int64_t, bool)>& on_transition) {
+    const std::function<void(const Episode&, int64_t, bool)>& on_transition,
+    const std::function<void()>& on_act) {
   // In one process the actor acts with the learner's online networks themselves.
   actor::PolicyActor acting(core_->agent().online(), env_->opened(), config_.exploration,
                             seeds::TrainerExploration(config_.seed));
@@ -79,9 +80,16 @@ absl::Status Trainer::Train(
     if (on_progress) on_progress(p);
   };
   // The reference's order of events (run_*_pdqn.py with PDQNAgent.step): act; step; choose the
-  // next action with the current weights; store; update; ε moves at each episode's end.
+  // next action with the current weights; store; update; ε moves at each episode's end — and
+  // after an episode's last step, store and update first, then choose the next episode's first
+  // action (end_episode, reset, act). With several environments, a vector step in which any
+  // episode ended stores and updates before acting.
   p.epsilon = config_.exploration.epsilon.Value(0);
-  acting.Act(p.epsilon, &request);
+  auto act = [&] {
+    acting.Act(p.epsilon, &request);
+    if (on_act) on_act();
+  };
+  act();
   while (p.episodes < config_.episodes && !p.target_reached) {
     RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
     p.steps += acting.num_envs();
@@ -91,7 +99,8 @@ absl::Status Trainer::Train(
     // The counted episodes are the first ones of `finished`.
     const size_t counted = static_cast<size_t>(p.episodes - before);
     p.epsilon = config_.exploration.epsilon.Value(p.episodes);
-    if (p.episodes < config_.episodes) acting.Act(p.epsilon, &request);
+    const bool act_first = !(config_.per_step && !finished.empty());
+    if (act_first && p.episodes < config_.episodes) act();
     if (config_.per_step) {
       std::fill(finished_of_env.begin(), finished_of_env.end(), -1);
       for (size_t i = 0; i < finished.size(); ++i) finished_of_env[finished[i].env] = static_cast<int>(i);
@@ -108,6 +117,7 @@ absl::Status Trainer::Train(
         core_->RunOwedUpdates();
       }
     }
+    if (!act_first && p.episodes < config_.episodes) act();
     for (size_t i = 0; i < counted; ++i) {
       const actor::EpisodeSummary& s = finished[i].summary;
       recent.Add(s.episode_return, s.goal, s.length);

@@ -56,7 +56,8 @@ class Trainer {
                                               const actor::EvaluationResult&)>& on_eval = {},
                      const std::function<void(const EpisodeRecord&)>& on_episode = {},
                      const std::function<void(const Episode&, int64_t t, bool ended)>&
-                         on_transition = {});
+                         on_transition = {},
+                     const std::function<void()>& on_act = {});  // after each vector Act
   // Greedy evaluation on environments seeded apart from the training ones.
   absl::StatusOr<actor::EvaluationResult> Evaluate(int episodes);
 
