@@ -4,6 +4,8 @@
 #   deploy/local_cluster.sh up [--config FILE] [--env_servers E] [--actors A] [--num_envs N]
 #                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
 #                              [--submit_window W]  (actors: unacknowledged requests, default 4)
+#                              [--piece_steps P]  (actors: episodes go to the learner every P
+#                              transitions as they are played, default 1; 0 = whole episodes)
 #                              [--secure]  (every process requires mutual TLS and a token, made
 #                              in DIR/secrets with deploy/make_certs.sh; later commands use them)
 #   deploy/local_cluster.sh wait --episodes N [--target_eval_return R] [--poll_s 10] [--run_dir DIR]
@@ -26,7 +28,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${MPDQN_BUILD_DIR:-build}
 cmd=${1:-}; shift || true
 config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
-episodes=0 poll_s=10 submit_window="" secure=0 target="" min_eval=100
+episodes=0 poll_s=10 submit_window="" piece_steps="" secure=0 target="" min_eval=100
 while (($#)); do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -41,6 +43,7 @@ while (($#)); do
     --min_eval_episodes) min_eval=$2; shift 2 ;;
     --poll_s) poll_s=$2; shift 2 ;;
     --submit_window) submit_window=$2; shift 2 ;;
+    --piece_steps) piece_steps=$2; shift 2 ;;
     --secure) secure=1; shift ;;
     *) echo "local_cluster: unknown option $1" >&2; exit 2 ;;
   esac
@@ -110,7 +113,8 @@ case $cmd in
       "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \
         --env_servers="$envs" --num_envs="$num_envs" --seed=$((i * 7919)) --actor_id="actor-$i" \
         --summary_file="$run_dir/actor-$i.summary.json" --status_port=0 "${sec[@]}" \
-        ${submit_window:+--submit_window="$submit_window"} --status_port_file="$run_dir/actor-$i.status.port" >"$run_dir/logs/actor-$i.log" 2>&1 &
+        ${submit_window:+--submit_window="$submit_window"} ${piece_steps:+--piece_steps="$piece_steps"} \
+        --status_port_file="$run_dir/actor-$i.status.port" >"$run_dir/logs/actor-$i.log" 2>&1 &
       echo $! >"$run_dir/actor-$i.pid"
     done
     "$build/actor/mpdqn-actor" --config="$config" --set="$set" --learner="$learner" \

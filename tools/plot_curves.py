@@ -8,6 +8,7 @@ common grid (each run interpolated; a run counts only where it has data).
 
     /usr/bin/python3 tools/plot_curves.py --train runs/a/metrics.jsonl [more ...] --out curve.png
     /usr/bin/python3 tools/plot_curves.py --learner runs/cluster-x/learner_metrics.jsonl --out c.png
+    (--learner A B --learner_label pieces --learner C D --learner_label whole: two groups)
 Options: --title, --target R (a dashed line), --label NAME (legend name of the runs)."""
 import argparse
 import json
@@ -135,7 +136,11 @@ def mean_std(runs, x_key, y_key):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--train", nargs="*", default=[], help="mpdqn-train --metrics files (one per run)")
-    p.add_argument("--learner", nargs="*", default=[], help="mpdqn-learner --metrics files")
+    p.add_argument("--learner", nargs="+", action="append", default=[],
+                   help="mpdqn-learner --metrics files (one per run); repeat the option for "
+                        "another group of runs (named with --learner_label)")
+    p.add_argument("--learner_label", action="append", default=[],
+                   help="legend name of each --learner group, in order")
     p.add_argument("--reference", help="../shared/golden/curves/platform_mpdqn_reference.jsonl")
     p.add_argument("--out", required=True)
     p.add_argument("--title", default="")
@@ -145,8 +150,9 @@ def main():
     groups = []
     if a.train:
         groups.append((a.label or "mpdqn-train", [series_of_train(f) for f in a.train]))
-    if a.learner:
-        groups.append((a.label or "cluster", [series_of_learner(f) for f in a.learner]))
+    for i, files in enumerate(a.learner):
+        name = a.learner_label[i] if i < len(a.learner_label) else (a.label or "cluster")
+        groups.append((name, [series_of_learner(f) for f in files]))
     if a.reference:
         groups.append(("reference", series_of_reference(a.reference)))
     if not groups:
