@@ -43,10 +43,11 @@ ABSL_FLAG(std::string, ack_log, "",
 ABSL_FLAG(int, submit_window, 4,
           "Requests written to the learner before waiting for their acknowledgements (each "
           "request carries the episodes that ended in one vector step).");
-ABSL_FLAG(int, piece_steps, 1,
+ABSL_FLAG(int, piece_steps, 0,
           "Training: send each episode in progress to the learner every N transitions, so a "
           "one-step learner samples them at once (the reference's per-step loop); 0 = whole "
-          "episodes when they end.");
+          "episodes when they end (docs/results.md: pieces learn faster with one environment, "
+          "not yet shown with many).");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error.");
 
 namespace mpdqn {

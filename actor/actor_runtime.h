@@ -42,9 +42,9 @@ struct ActorConfig {
   size_t submit_window = 4;  // requests in flight to the learner
   // Training: each episode in progress goes to the learner in pieces of this many transitions
   // as it is played (the last piece when it ends), so a one-step learner samples them at once,
-  // as the reference's per-step loop does; 0 = whole episodes when they end. Evaluation actors
-  // send whole episodes.
-  int piece_steps = 1;
+  // as the reference's per-step loop does; 0 (the default) = whole episodes when they end.
+  // Evaluation actors send whole episodes.
+  int piece_steps = 0;
   absl::Duration ack_timeout = absl::Seconds(90);
   absl::Duration env_connect_timeout = absl::Seconds(2);
   // How long to wait for the learner's acknowledgements at the end (after a stop: stop_flush).

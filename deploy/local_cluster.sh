@@ -5,7 +5,7 @@
 #                              [--run_dir DIR] [--wait_updates U] [--set k=v,...]
 #                              [--submit_window W]  (actors: unacknowledged requests, default 4)
 #                              [--piece_steps P]  (actors: episodes go to the learner every P
-#                              transitions as they are played, default 1; 0 = whole episodes)
+#                              transitions as they are played; default 0 = whole episodes)
 #                              [--secure]  (every process requires mutual TLS and a token, made
 #                              in DIR/secrets with deploy/make_certs.sh; later commands use them)
 #   deploy/local_cluster.sh wait --episodes N [--target_eval_return R] [--poll_s 10] [--run_dir DIR]

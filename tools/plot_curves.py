@@ -167,9 +167,13 @@ def main():
                     if m is None:
                         continue
                     grid, mean, std, n = m
-                    if len(runs[0][part]["episodes"]) == 1:  # one point per run (the reference's eval)
-                        xs = [r[part][x_key][0] for r in runs]
-                        ys = [r[part][y_key][0] for r in runs]
+                    if max(len(r[part]["episodes"]) for r in runs) == 1:  # one point per run
+                        with_point = [r for r in runs if r[part][x_key] and r[part][x_key][0] is not None
+                                      and r[part][y_key][0] is not None]
+                        if not with_point:
+                            continue
+                        xs = [r[part][x_key][0] for r in with_point]
+                        ys = [r[part][y_key][0] for r in with_point]
                         ax.errorbar([np.mean(xs)], [np.mean(ys)], yerr=[np.std(ys)], fmt="o",
                                     capsize=4, label=f"{name}: greedy evaluation after training, "
                                     f"mean ± std of {n} runs")

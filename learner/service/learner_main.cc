@@ -174,6 +174,8 @@ absl::Status Run() {
               static_cast<double>(s.eval_episodes()), role);
     w.Gauge("mpdqn_learner_replay_size", "Transitions in the replay memory",
             static_cast<double>(s.replay_size()), role);
+    w.Gauge("mpdqn_learner_open_episodes", "Partial episodes whose last piece has not arrived",
+            static_cast<double>(s.open_episodes()), role);
     w.Gauge("mpdqn_learner_replay_bytes", "Bytes of the replay memory",
             static_cast<double>(s.replay_bytes()), role);
     w.Gauge("mpdqn_learner_samples_per_insert", "Minibatch samples drawn per stored transition",

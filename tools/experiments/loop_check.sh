@@ -51,7 +51,7 @@ for seed in $seeds; do
   if ((running >= jobs)); then wait -n; running=$((running - 1)); fi
 done
 wait
-python3 - "$out" "$episodes" "$target" $seeds <<'EOF'
+LOOP_CONFIG=$config python3 - "$out" "$episodes" "$target" $seeds <<'EOF'
 import json, os, statistics, sys
 out, episodes, target, seeds = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), [int(s) for s in sys.argv[4:]]
 def last100(returns, at):
@@ -69,7 +69,7 @@ for seed in seeds:
         elif r["kind"] == "periodic_eval" and reached is None and r["mean_return"] >= target:
             reached = {"episode": r["train_episodes"], "train_s": r["train_s"], "elapsed_s": r["elapsed_s"]}
     wall = json.load(open(os.path.join(out, f"{seed}.wall.json")))["wall_s"]
-    rows.append({"seed": seed, "greedy_return": final["mean_return"],
+    rows.append({"seed": seed, "greedy_return": final["mean_return"], "p_goal": final.get("p_goal"),
                  "train_last100": {str(a): last100(returns, a) for a in (1000, 1500, episodes)},
                  "mean_length": sum(lengths) / len(lengths), "wall_s": wall,
                  "updates": final.get("updates"), "reached_target": reached})
@@ -82,8 +82,12 @@ mean = lambda k: statistics.mean(r["train_last100"][k] for r in rows)
 print(f"mean {statistics.mean(g):7.3f} {mean('1000'):9.3f} {mean('1500'):9.3f} {mean(str(episodes)):9.3f} "
       f"{statistics.mean(r['mean_length'] for r in rows):5.2f}   (greedy std {statistics.pstdev(g):.3f}, "
       f"min {min(g):.3f}, max {max(g):.3f})")
+pg = [r["p_goal"] for r in rows if r["p_goal"] is not None]
+if pg:
+    print(f"greedy P(goal): " + " ".join(f"{p:.3f}" for p in pg) + f"; mean {statistics.mean(pg):.3f}"
+          + (f" ± {statistics.stdev(pg):.3f}" if len(pg) > 1 else ""))
 ref = os.path.join(os.path.dirname(os.path.abspath(".")), "shared/golden/curves/platform_mpdqn_reference.jsonl")
-if os.path.exists(ref):
+if os.path.exists(ref) and os.path.basename(os.environ.get("LOOP_CONFIG", "")) == "platform_mpdqn.conf":
     per = [json.loads(l) for l in open(ref)]
     per = [r for r in per if r.get("variant") == "per_step"]
     if per:
