@@ -26,6 +26,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${MPDQN_BUILD_DIR:-build}
+source deploy/lib/cluster_util.sh  # wait_port, field, wait_updates_settle
 cmd=${1:-}; shift || true
 config=deploy/configs/platform_mpdqn.conf env_servers=1 actors=2 num_envs=8 run_dir="" wait_updates=0 set=""
 episodes=0 poll_s=10 submit_window="" piece_steps="" secure=0 target="" min_eval=100
@@ -60,20 +61,11 @@ security() {  # the TLS and token flags when the run directory holds secrets (--
 }
 security
 
-wait_port() {  # wait_port FILE PID NAME
-  for _ in $(seq 200); do
-    [[ -s $1 ]] && return 0
-    kill -0 "$2" 2>/dev/null || { echo "local_cluster: $3 exited; see its log" >&2; return 1; }
-    sleep 0.05
-  done
-  echo "local_cluster: $3 did not start" >&2; return 1
-}
 
 status() {
   "$build/tools/ctl/mpdqnctl" status --target "127.0.0.1:$(cat "$run_dir/learner.port")" "${sec[@]}"
 }
 
-field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
 
 actor_status() {
   for f in "$run_dir"/actor-*.status.port; do
@@ -177,14 +169,8 @@ case $cmd in
     for f in "$run_dir"/actor-*.pid "$run_dir"/eval.pid; do
       [[ -f $f ]] && kill "-$([[ $cmd == pause ]] && echo STOP || echo CONT)" "$(cat "$f")" 2>/dev/null || true
     done
-    if [[ $cmd == pause ]]; then  # until the update count stops moving (the backlog is run)
-      learner="127.0.0.1:$(cat "$run_dir/learner.port")" last=-1
-      for _ in $(seq 120); do
-        now=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" "${sec[@]}" | field updates)
-        [[ $now == "$last" ]] && break
-        last=$now
-        sleep 0.5
-      done
+    if [[ $cmd == pause ]]; then  # until the backlog is run: the policy is fixed
+      wait_updates_settle "127.0.0.1:$(cat "$run_dir/learner.port")" "${sec[@]}"
     fi
     ;;
   status) [[ -n $run_dir ]] || { echo "no cluster" >&2; exit 1; }; status; actor_status ;;

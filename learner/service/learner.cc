@@ -86,6 +86,7 @@ void Learner::RefreshFigures() {
   figures_.samples_per_insert = core_->samples_per_insert();
   figures_.q_loss = core_->last_update().q_loss;
   figures_.actor_objective = core_->last_update().actor_objective;
+  figures_.open_episodes = static_cast<int64_t>(open_episodes_.open());
 }
 
 void Learner::Publish() {
@@ -159,8 +160,12 @@ absl::Status Learner::Submit(const std::string& actor_id,
         data.size(), " and ", abandoned));
   }
   if (evaluation) {
+    if (abandoned > 0) {
+      CountError("episode_piece");
+      return absl::InvalidArgumentError("evaluation requests carry whole episodes only");
+    }
     for (int i = 0; i < data.size(); ++i) {
-      if (data[i].episode_key() != 0 || abandoned > 0) {
+      if (data[i].episode_key() != 0) {
         CountError("episode_piece");
         return absl::InvalidArgumentError(absl::StrCat(
             "episode ", i, ": evaluation requests carry whole episodes only"));
@@ -309,7 +314,6 @@ void Learner::Store(const std::string& actor_id, const v1::SubmitEpisodesRequest
       }
     }
   }
-  open_episode_count_ = static_cast<int64_t>(open_episodes_.open());
   CountStored(actor_id, stored);
 }
 
@@ -374,7 +378,7 @@ void Learner::FillStatus(v1::LearnerStatusResponse* out) {
   out->set_episodes_received(global_episodes());
   out->set_epsilon(epsilon());
   out->set_resident_memory_bytes(ResidentBytes());
-  out->set_open_episodes(static_cast<uint64_t>(open_episode_count_.load()));
+  out->set_open_episodes(static_cast<uint64_t>(figures_.open_episodes.load()));
   absl::MutexLock lock(&stats_mu_);
   out->set_steps_received(steps_received_);
   const absl::Time now = absl::Now();

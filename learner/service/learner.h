@@ -159,10 +159,9 @@ class Learner {
       ABSL_GUARDED_BY(core_mu_);
   std::unique_ptr<EpisodeJournal> journal_ ABSL_GUARDED_BY(core_mu_);
   OpenEpisodes open_episodes_ ABSL_GUARDED_BY(core_mu_);
-  std::atomic<int64_t> open_episode_count_{0};
   bool opened_ = false;  // Resume or StartFresh ran
   struct Figures {
-    std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};
+    std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0}, open_episodes{0};
     std::atomic<double> samples_per_insert{0}, q_loss{0}, actor_objective{0};
   } figures_;
   RateMeter updates_rate_, episodes_rate_, steps_rate_;

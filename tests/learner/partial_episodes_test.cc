@@ -197,6 +197,11 @@ TEST_F(TempDir, OneStepLearnerSamplesPiecesAtOnceAndCountsTheEpisodeAtItsEnd) {
   eval.set_evaluation(true);
   EXPECT_EQ(learner.Submit("eval", eval, absl::Seconds(1)).code(),
             absl::StatusCode::kInvalidArgument);
+  v1::SubmitEpisodesRequest eval_abandon = Request(9, {});
+  eval_abandon.set_evaluation(true);
+  eval_abandon.add_abandoned_episodes(3);
+  EXPECT_EQ(learner.Submit("eval", eval_abandon, absl::Seconds(1)).code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 // Mixed n-step preset: the pieces wait at the learner; the episode enters the replay whole when

@@ -100,7 +100,7 @@ ctl() {  # ctl HOST FLAGS...: mpdqnctl status --json against the learner from HO
   in_ns "$h" timeout 30 "$build/tools/ctl/mpdqnctl" status --json --deadline_s=5 \
     --target="${addr[l]}:50061" "$@"
 }
-field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
+source deploy/lib/cluster_util.sh  # field
 for _ in $(seq 150); do
   # shellcheck disable=SC2046
   ctl a2 $(tls a2) >/dev/null 2>&1 && break

@@ -44,15 +44,8 @@ cleanup() {
   pids=()
 }
 trap cleanup EXIT
-wait_port() {  # file pid name
-  for _ in $(seq 300); do
-    [[ -s $1 ]] && return 0
-    kill -0 "$2" 2>/dev/null || { echo "cluster_curve: $3 exited (see $out/logs)" >&2; exit 1; }
-    sleep 0.1
-  done
-  echo "cluster_curve: $3 did not start" >&2; exit 1
-}
-field() { sed -n "s/.*\"$1\": *\"\{0,1\}\([-0-9.e]*\).*/\1/p" | head -1; }
+# shellcheck source=../../deploy/lib/cluster_util.sh
+source deploy/lib/cluster_util.sh  # wait_port, field, wait_updates_settle
 echo "[cluster_curve] $config, $episodes episodes, $actors actors x $num_envs envs, pieces of $piece_steps, seeds: $seeds -> $out"
 for seed in $seeds; do
   start=$SECONDS
@@ -80,14 +73,7 @@ for seed in $seeds; do
     pids+=($!)
   done
   for p in "${actor_pids[@]}"; do wait "$p"; done
-  # The learner runs the updates it still owes before the policy is judged.
-  last=-1
-  for _ in $(seq 120); do
-    now=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner" | field updates)
-    [[ $now == "$last" ]] && break
-    last=$now
-    sleep 0.5
-  done
+  wait_updates_settle "$learner"  # the updates still owed run before the policy is judged
   train_s=$((SECONDS - start))
   status=$("$build/tools/ctl/mpdqnctl" status --json --target "$learner")
   "$build/actor/mpdqn-actor" --config="$config" --set="$overrides" --learner="$learner" \

@@ -18,7 +18,7 @@ while (($#)); do
 done
 out=runs/equivalence-$(date +%Y%m%d-%H%M%S)
 mkdir -p "$out"
-field() { sed -n "s/.*\"$1\": \"\{0,1\}\([0-9.e+-]*\).*/\1/p" | head -1; }
+source deploy/lib/cluster_util.sh  # field
 
 echo "== mpdqn-train, $episodes episodes"
 start=$SECONDS
