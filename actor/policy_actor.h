@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "actor/episode_summary.h"
 #include "actor/exploration.h"
 #include "common/episode.h"
 #include "common/nets/policy.h"
@@ -14,13 +15,6 @@
 
 namespace mpdqn::actor {
 
-// What an episode's end reports (for progress, status and evaluation).
-struct EpisodeSummary {
-  double episode_return = 0.0;
-  int length = 0;
-  bool goal = false;
-  v1::EndReason end_reason = v1::END_REASON_UNSPECIFIED;
-};
 
 // An episode that ended in a vector step, with everything known about it in one record.
 struct FinishedEpisode {
