@@ -7,6 +7,8 @@
 //   exploration (ε-greedy, noise) ..... s + 17                (TrainerExploration)
 //   evaluation environment i .......... s + 1000003 + i       (TrainerEvaluation, VectorEnvSeed)
 //   agent: torch::manual_seed(s), its std::mt19937_64(s); replay sampling: ReplaySampling(s)
+//   Q-PAMDP: its two NumPy-style streams are seeded from TrainerExploration(s) (discrete
+//   actions: key {seed, 0, 1}; parameter draws: {seed, 0, 2}); evaluation as above
 // mpdqn-actor (seed a, --seed), session n = 0, 1, ... (a new session after each reconnect):
 //   environment i ..................... a + n · 100003 + i    (ActorSession, VectorEnvSeed)
 //   exploration ....................... a + n + 1             (ActorExploration)

@@ -38,6 +38,11 @@ absl::StatusOr<NetworkConfig> NetworkConfigFrom(OptionReader& r, int64_t state_s
                                                 std::vector<int64_t> param_sizes) {
   NetworkConfig c;
   ASSIGN_OR_RETURN(std::string algorithm, r.String("algorithm", "mpdqn"));
+  if (algorithm == "qpamdp") {
+    return absl::InvalidArgumentError(
+        "option 'algorithm': qpamdp learns on-policy without networks or a replay memory and "
+        "runs in mpdqn-train only (single process; docs/architecture.md, \"Q-PAMDP\")");
+  }
   ASSIGN_OR_RETURN(c.algorithm, ParseAlgorithm(algorithm));
   c.state_size = state_size;
   c.param_sizes = std::move(param_sizes);

@@ -10,7 +10,7 @@ add_executable(learner_test nets_test.cc replay_test.cc dense_test.cc)
 target_link_libraries(learner_test PRIVATE mpdqn::agents mpdqn_golden_testing GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 120)
 
-add_executable(training_test training_test.cc)
+add_executable(training_test training_test.cc qpamdp_training_test.cc)
 target_link_libraries(training_test PRIVATE mpdqn::single_process GTest::gtest_main)
 target_compile_definitions(training_test PRIVATE MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(training_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
@@ -20,3 +20,7 @@ add_executable(learner_parts_test learner_parts_test.cc learner_journal_test.cc
 target_link_libraries(learner_parts_test PRIVATE mpdqn::learner_service GTest::gtest_main)
 target_compile_definitions(learner_parts_test PRIVATE MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(learner_parts_test DISCOVERY_TIMEOUT 120)
+
+add_executable(qpamdp_test qpamdp_test.cc)
+target_link_libraries(qpamdp_test PRIVATE mpdqn::qpamdp GTest::gtest_main)
+gtest_discover_tests(qpamdp_test DISCOVERY_TIMEOUT 120)

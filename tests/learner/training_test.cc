@@ -10,6 +10,7 @@
 
 #include "common/config_file.h"
 #include "common/nets/runtime.h"
+#include "tools/train/qpamdp_trainer.h"
 #include "tools/train/trainer.h"
 
 namespace mpdqn::learner {
@@ -249,11 +250,21 @@ TEST(TrainerConfig, EveryShippedPresetParses) {
     auto options =
         LoadConfigFile(std::string(MPDQN_SOURCE_DIR) + "/deploy/configs/" + name + ".conf");
     ASSERT_TRUE(options.ok()) << options.status();
+    if (IsQpamdp(*options)) {  // mpdqn-train's other trainer (qpamdp_training_test.cc)
+      auto config = QpamdpRunConfigFrom(*options);
+      EXPECT_TRUE(config.ok()) << name << ": " << config.status();
+      // The network trainer and the learner service refuse it with a clear message.
+      auto refused = TrainerConfigFrom(*options);
+      ASSERT_FALSE(refused.ok()) << name;
+      EXPECT_NE(refused.status().message().find("mpdqn-train"), std::string::npos)
+          << refused.status();
+      continue;
+    }
     auto config = TrainerConfigFrom(*options);
     EXPECT_TRUE(config.ok()) << name << ": " << config.status();
   }
-  // Platform, Goal and HFO × MP-DQN, P-DQN, SP-DQN, PA-DDPG.
-  EXPECT_EQ(names.size(), 12u);
+  // Platform, Goal and HFO × Q-PAMDP, MP-DQN, P-DQN, SP-DQN, PA-DDPG.
+  EXPECT_EQ(names.size(), 15u);
   // The HFO presets follow the paper where it differs from the script (hfo.md §9.2).
   for (const char* name : {"hfo_mpdqn", "hfo_pdqn", "hfo_spdqn", "hfo_paddpg"}) {
     auto options =

@@ -14,6 +14,7 @@
 #include "common/logging.h"
 #include "common/nets/runtime.h"
 #include "common/status.h"
+#include "tools/train/qpamdp_trainer.h"
 #include "tools/train/trainer.h"
 #include "spdlog/spdlog.h"
 
@@ -48,6 +49,114 @@ std::string EvalJson(const char* kind, const learner::TrainProgress& p,
       p.elapsed_s - p.eval_s);
 }
 
+// The progress lines, JSON-lines metrics and evaluation records both training paths write.
+class Reporter {
+ public:
+  explicit Reporter(int64_t total_episodes) : total_(total_episodes) {}
+  absl::Status Open() {
+    if (absl::GetFlag(FLAGS_metrics).empty()) return absl::OkStatus();
+    metrics_.open(absl::GetFlag(FLAGS_metrics), std::ios::app);
+    if (!metrics_) return absl::NotFoundError("cannot open --metrics file");
+    return absl::OkStatus();
+  }
+  void Emit(const std::string& line) {
+    if (metrics_.is_open()) metrics_ << line << "\n" << std::flush;
+  }
+  void Progress(const learner::TrainProgress& p) {
+    const double dt = p.elapsed_s - last_elapsed_;
+    const double ups = dt > 0 ? (p.updates - last_updates_) / dt : 0.0;
+    last_updates_ = p.updates;
+    last_elapsed_ = p.elapsed_s;
+    const double eta = p.episodes ? p.elapsed_s * (total_ - p.episodes) / p.episodes : 0.0;
+    std::fprintf(stderr,
+                 "[train] episode %lld/%lld  return(100) %.4f  P(goal)(100) %.2f  eps %.3f  "
+                 "updates %lld (%.0f/s)  steps %lld  %.0fs  ETA %.0fs\n",
+                 static_cast<long long>(p.episodes), static_cast<long long>(total_),
+                 p.recent_return, p.recent_p_goal, p.epsilon, static_cast<long long>(p.updates),
+                 ups, static_cast<long long>(p.steps), p.elapsed_s, eta);
+    Emit(absl::StrFormat(
+        "{\"kind\":\"progress\",\"episodes\":%d,\"steps\":%d,\"updates\":%d,"
+        "\"recent_return\":%.6f,\"recent_p_goal\":%.4f,\"epsilon\":%.5f,\"q_loss\":%.6g,"
+        "\"updates_per_s\":%.1f,\"elapsed_s\":%.2f}",
+        p.episodes, p.steps, p.updates, p.recent_return, p.recent_p_goal, p.epsilon, p.q_loss,
+        ups, p.elapsed_s));
+  }
+  void Eval(const learner::TrainProgress& p, const actor::EvaluationResult& e) {
+    spdlog::info("evaluation after {} episodes ({} greedy episodes): return {:.4f}, P(goal) {:.3f}",
+                 p.episodes, e.episodes, e.mean_return, e.p_goal);
+    Emit(EvalJson("periodic_eval", p, e));
+  }
+  std::function<void(const learner::EpisodeRecord&)> EpisodeCallback() {
+    if (!absl::GetFlag(FLAGS_episode_metrics)) return {};
+    return [this](const learner::EpisodeRecord& r) {
+      Emit(absl::StrFormat(
+          "{\"kind\":\"episode\",\"episode\":%d,\"return\":%.6f,\"length\":%d,\"goal\":%d,"
+          "\"epsilon\":%.5f}",
+          r.index, r.episode_return, r.length, r.goal ? 1 : 0, r.epsilon));
+    };
+  }
+  void Final(const learner::TrainProgress& last, const actor::EvaluationResult& e) {
+    Emit(EvalJson("final_eval", last, e));
+    std::printf(
+        "final greedy evaluation (%d episodes, no exploration): mean return %.4f ± %.4f, "
+        "P(goal) %.3f, steps to goal %.2f (per goal episode; over all episodes %.2f); "
+        "training %.1f s, %lld updates, %lld steps\n",
+        e.episodes, e.mean_return, e.std_return, e.p_goal, e.mean_steps_to_goal,
+        e.steps_to_goal_per_episode, last.elapsed_s, static_cast<long long>(last.updates),
+        static_cast<long long>(last.steps));
+  }
+
+ private:
+  int64_t total_;
+  std::ofstream metrics_;
+  int64_t last_updates_ = 0;
+  double last_elapsed_ = 0.0;
+};
+
+// Q-PAMDP: on-policy, no networks (learner/qpamdp, tools/train/qpamdp_trainer.h).
+absl::Status RunQpamdp(const OptionMap& options) {
+  const std::pair<const char*, std::string> unsupported[] = {
+      {"save", absl::GetFlag(FLAGS_save)},
+      {"load", absl::GetFlag(FLAGS_load)},
+      {"transitions_file", absl::GetFlag(FLAGS_transitions_file)}};
+  for (const auto& [flag, value] : unsupported) {
+    if (!value.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--", flag, " is not supported for algorithm qpamdp"));
+    }
+  }
+  ASSIGN_OR_RETURN(learner::QpamdpRunConfig config, learner::QpamdpRunConfigFrom(options));
+  ASSIGN_OR_RETURN(auto trainer, learner::QpamdpTrainer::Create(config));
+  Reporter reporter(config.episodes);
+  RETURN_IF_ERROR(reporter.Open());
+  const qpamdp::QpamdpConfig& a = config.agent;
+  spdlog::info("mpdqn-train: Q-PAMDP on {}, {} episodes, seed {}: {} Sarsa(λ) episodes, then "
+               "cycles of {} eNAC updates × {} rollouts and {} re-exploration episodes; {} "
+               "basis functions per action, {} policy parameters",
+               config.domain, config.episodes, config.seed, a.initial_sarsa_episodes,
+               a.enac_updates, a.enac_rollouts, a.relearn_episodes,
+               trainer->agent().basis().size(), trainer->agent().parameters().size());
+  learner::TrainProgress last;
+  RETURN_IF_ERROR(trainer->Train(
+      absl::GetFlag(FLAGS_progress_every_s),
+      [&](const learner::TrainProgress& p) {
+        last = p;
+        reporter.Progress(p);
+      },
+      [&](const learner::TrainProgress& p, const actor::EvaluationResult& e) {
+        reporter.Eval(p, e);
+      },
+      reporter.EpisodeCallback()));
+  spdlog::info("training done: {} episodes, {} steps, {} eNAC updates, {} Sarsa steps in {:.1f} s",
+               last.episodes, last.steps, last.updates, trainer->agent().sarsa_steps(),
+               last.elapsed_s);
+  if (config.eval_episodes > 0) {
+    ASSIGN_OR_RETURN(auto e, trainer->Evaluate(config.eval_episodes));
+    reporter.Final(last, e);
+  }
+  return absl::OkStatus();
+}
+
 absl::Status Run() {
   OptionMap options;
   if (!absl::GetFlag(FLAGS_config).empty()) {
@@ -58,6 +167,7 @@ absl::Status Run() {
   if (absl::GetFlag(FLAGS_episodes) >= 0) {
     options["episodes"] = std::to_string(absl::GetFlag(FLAGS_episodes));
   }
+  if (learner::IsQpamdp(options)) return RunQpamdp(options);
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
   ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
   torch::manual_seed(config.seed);
@@ -68,54 +178,13 @@ absl::Status Run() {
     spdlog::info("loaded agent from {} ({} updates)", absl::GetFlag(FLAGS_load),
                  trainer->core().updates());
   }
-  std::ofstream metrics;
-  if (!absl::GetFlag(FLAGS_metrics).empty()) {
-    metrics.open(absl::GetFlag(FLAGS_metrics), std::ios::app);
-    if (!metrics) return absl::NotFoundError("cannot open --metrics file");
-  }
-  auto emit = [&](const std::string& line) {
-    if (metrics.is_open()) metrics << line << "\n" << std::flush;
-  };
+  Reporter reporter(config.episodes);
+  RETURN_IF_ERROR(reporter.Open());
+  auto emit = [&](const std::string& line) { reporter.Emit(line); };
   spdlog::info("mpdqn-train: {} on {} ({} env{}), {} episodes, seed {}, device {}",
                nets::AlgorithmName(config.core.agent.networks.algorithm), config.domain,
                config.num_envs, config.num_envs > 1 ? "s" : "", config.episodes, config.seed,
                device.str());
-  int64_t last_updates = 0;
-  double last_elapsed = 0.0;
-  auto on_progress = [&](const learner::TrainProgress& p) {
-    const double dt = p.elapsed_s - last_elapsed;
-    const double ups = dt > 0 ? (p.updates - last_updates) / dt : 0.0;
-    last_updates = p.updates;
-    last_elapsed = p.elapsed_s;
-    const double eta =
-        p.episodes ? p.elapsed_s * (config.episodes - p.episodes) / p.episodes : 0.0;
-    std::fprintf(stderr,
-                 "[train] episode %lld/%lld  return(100) %.4f  P(goal)(100) %.2f  eps %.3f  "
-                 "updates %lld (%.0f/s)  steps %lld  %.0fs  ETA %.0fs\n",
-                 static_cast<long long>(p.episodes), static_cast<long long>(config.episodes),
-                 p.recent_return, p.recent_p_goal, p.epsilon, static_cast<long long>(p.updates),
-                 ups, static_cast<long long>(p.steps), p.elapsed_s, eta);
-    emit(absl::StrFormat(
-        "{\"kind\":\"progress\",\"episodes\":%d,\"steps\":%d,\"updates\":%d,"
-        "\"recent_return\":%.6f,\"recent_p_goal\":%.4f,\"epsilon\":%.5f,\"q_loss\":%.6g,"
-        "\"updates_per_s\":%.1f,\"elapsed_s\":%.2f}",
-        p.episodes, p.steps, p.updates, p.recent_return, p.recent_p_goal, p.epsilon, p.q_loss,
-        ups, p.elapsed_s));
-  };
-  auto on_eval = [&](const learner::TrainProgress& p, const actor::EvaluationResult& e) {
-    spdlog::info("evaluation after {} episodes ({} greedy episodes): return {:.4f}, P(goal) {:.3f}",
-                 p.episodes, e.episodes, e.mean_return, e.p_goal);
-    emit(EvalJson("periodic_eval", p, e));
-  };
-  std::function<void(const learner::EpisodeRecord&)> on_episode;
-  if (absl::GetFlag(FLAGS_episode_metrics)) {
-    on_episode = [&](const learner::EpisodeRecord& r) {
-      emit(absl::StrFormat(
-          "{\"kind\":\"episode\",\"episode\":%d,\"return\":%.6f,\"length\":%d,\"goal\":%d,"
-          "\"epsilon\":%.5f}",
-          r.index, r.episode_return, r.length, r.goal ? 1 : 0, r.epsilon));
-    };
-  }
   std::ofstream transitions;
   std::function<void(const Episode&, int64_t, bool)> on_transition;
   if (!absl::GetFlag(FLAGS_transitions_file).empty()) {
@@ -140,9 +209,11 @@ absl::Status Run() {
   RETURN_IF_ERROR(trainer->Train(absl::GetFlag(FLAGS_progress_every_s),
                                  [&](const learner::TrainProgress& p) {
                                    last = p;
-                                   on_progress(p);
+                                   reporter.Progress(p);
                                  },
-                                 on_eval, on_episode, on_transition));
+                                 [&](const learner::TrainProgress& p,
+                                     const actor::EvaluationResult& e) { reporter.Eval(p, e); },
+                                 reporter.EpisodeCallback(), on_transition));
   spdlog::info("training done: {} episodes, {} steps, {} updates in {:.1f} s", last.episodes,
                last.steps, last.updates, last.elapsed_s);
   if (config.has_target) {
@@ -166,14 +237,7 @@ absl::Status Run() {
   }
   if (config.eval_episodes > 0) {
     ASSIGN_OR_RETURN(auto e, trainer->Evaluate(config.eval_episodes));
-    emit(EvalJson("final_eval", last, e));
-    std::printf(
-        "final greedy evaluation (%d episodes, no exploration): mean return %.4f ± %.4f, "
-        "P(goal) %.3f, steps to goal %.2f (per goal episode; over all episodes %.2f); "
-        "training %.1f s, %lld updates, %lld steps\n",
-        e.episodes, e.mean_return, e.std_return, e.p_goal, e.mean_steps_to_goal,
-        e.steps_to_goal_per_episode, last.elapsed_s,
-        static_cast<long long>(last.updates), static_cast<long long>(last.steps));
+    reporter.Final(last, e);
   }
   return absl::OkStatus();
 }
