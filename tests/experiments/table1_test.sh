@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/experiments/table1.sh, short: two Platform runs of 40 episodes, one JSON line each with
+# tools/experiments/table1.sh, short: Platform runs of 40 episodes (P-DQN, MP-DQN, Q-PAMDP), one JSON line each with
 # every field the reproduction needs; a second call skips them (resumable), --max_runs bounds a
 # sitting, and a rerun of a run gives the same numbers (mpdqn-train is deterministic).
 set -euo pipefail
@@ -12,9 +12,12 @@ t1=("$repo/tools/experiments/table1.sh" --domains platform --episodes 40 --resul
 "${t1[@]}" --algorithms "mpdqn pdqn" --seeds "1 2" --max_runs 1 >"$dir/2.out"
 grep -q "done before, skipped" "$dir/2.out" || { echo "FAIL: finished runs not skipped"; cat "$dir/2.out"; exit 1; }
 [[ $(wc -l <"$dir/r.jsonl") == 3 ]] || { echo "FAIL: --max_runs 1 should add one line"; exit 1; }
-"${t1[@]}" --algorithms mpdqn --seeds 1 --results "$dir/again.jsonl" >/dev/null
-python3 - "$dir/r.jsonl" "$dir/again.jsonl" <<'PY'
-import json, sys
+# Again without the periodic evaluations (--evals 1: none before the end): the same numbers,
+# so the evaluations on the way do not touch training.
+mkdir -p "$dir/again"
+"${t1[@]}" --algorithms mpdqn --seeds 1 --evals 1 --results "$dir/again/r.jsonl" >/dev/null
+python3 - "$dir/r.jsonl" "$dir/again/r.jsonl" <<'PY'
+import json, os, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 need = {"domain", "algorithm", "seed", "episodes", "preset", "preset_sha256", "commit",
         "greedy_return_mean", "greedy_return_std", "p_goal", "steps_to_goal",
@@ -23,12 +26,19 @@ for r in rows:
     missing = need - set(r)
     assert not missing, f"missing fields {missing}"
     assert r["episodes"] == 40 and r["eval_episodes"] == 1000
+    curve = json.load(open(os.path.join(os.path.dirname(sys.argv[1]), r["curve"])))
+    assert len(curve["train_return"]) == 1 and len(curve["evals"]) == 39, curve  # every episode but the last
 first = next(r for r in rows if r["algorithm"] == "mpdqn" and r["seed"] == 1)
 again = json.loads(open(sys.argv[2]).readline())
 for k in ("greedy_return_mean", "greedy_return_std", "p_goal", "updates"):
     assert first[k] == again[k], (k, first[k], again[k])
-print("table1_test: ok (3 runs, resumable, rerun identical)")
+print("table1_test: ok (3 runs, resumable, curves, rerun without evaluations identical)")
 PY
+# Q-PAMDP's row comes from the same script (mpdqn-train's on-policy trainer).
+"${t1[@]}" --algorithms qpamdp --seeds 1 --results "$dir/q.jsonl" >"$dir/q.out"
+grep -q '"algorithm": "qpamdp"' "$dir/q.jsonl" || { echo "FAIL: no Q-PAMDP line"; cat "$dir/q.out"; exit 1; }
+python3 "$repo/tools/experiments/table1_summary.py" "$dir/q.jsonl" >"$dir/q.summary"
+grep -q "| Q-PAMDP (ours) | 0.[0-9]* (1 seed) |" "$dir/q.summary" || { echo "FAIL: Q-PAMDP row"; cat "$dir/q.summary"; exit 1; }
 # The summary: our rows beside the paper's, and written between its markers.
 printf '# r\n\n<!-- table1:begin -->\nold\n<!-- table1:end -->\n' >"$dir/doc.md"
 python3 "$repo/tools/experiments/table1_summary.py" "$dir/r.jsonl" --write "$dir/doc.md" >"$dir/summary.out"

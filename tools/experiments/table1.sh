@@ -5,16 +5,22 @@
 # episodes, ε = 0, no parameter noise). Resumable: one JSON line per finished run is appended
 # to the results file, and a run whose (domain, algorithm, seed, episodes, preset hash) is
 # already there is skipped, so it can be run a few runs at a time over several sittings.
-#   tools/experiments/table1.sh [--domains "platform goal hfo"] [--algorithms "pdqn spdqn mpdqn paddpg"]
+#   tools/experiments/table1.sh [--domains "platform goal hfo"] [--algorithms "qpamdp pdqn spdqn mpdqn paddpg"]
 #        [--seeds "1 2 3 4 5"] [--jobs 2] [--max_runs N] [--episodes N (override, for smoke runs)]
-#        [--results docs/results/table1/results.jsonl] [--work runs/table1]
+#        [--results docs/results/table1/results.jsonl] [--work runs/table1] [--evals 40]
 # Each line: domain, algorithm, seed, episodes, preset and its SHA-256, commit (git describe
 # --dirty), greedy return mean and std, P(goal), steps to goal (per goal episode and over all
-# episodes), updates, wall seconds, machine, date. Logs and metrics of each run stay in --work.
+# episodes), updates, wall seconds, machine, date, and its curve file. Every run also makes
+# --evals greedy evaluations on the way (100 episodes each, on the evaluation seeds: they do
+# not touch training, so the final numbers are those of a run without them) and records every
+# training episode; the curve file (<results dir>/curves/<domain>_<algorithm>_seed<k>.json,
+# committed) holds the training return and goal rate per block of 100 episodes and the
+# periodic evaluations — what Figure 4 is drawn from (tools/experiments/figure4.py). Logs and
+# the full per-episode metrics stay in --work.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-domains="platform goal hfo" algorithms="pdqn spdqn mpdqn paddpg" seeds="1 2 3 4 5" jobs=1
-max_runs=0 episodes="" results=docs/results/table1/results.jsonl work=runs/table1
+domains="platform goal hfo" algorithms="qpamdp pdqn spdqn mpdqn paddpg" seeds="1 2 3 4 5" jobs=1
+max_runs=0 episodes="" results=docs/results/table1/results.jsonl work=runs/table1 evals=40
 while (($#)); do
   case $1 in
     --domains) domains=$2; shift 2 ;;
@@ -25,13 +31,15 @@ while (($#)); do
     --episodes) episodes=$2; shift 2 ;;
     --results) results=$2; shift 2 ;;
     --work) work=$2; shift 2 ;;
+    --evals) evals=$2; shift 2 ;;
     -h|--help) sed -n 2,14p "$0"; exit 0 ;;
     *) echo "table1: unknown option $1 (--help)" >&2; exit 2 ;;
   esac
 done
 train=${MPDQN_BUILD_DIR:-build}/tools/train/mpdqn-train
 [[ -x $train ]] || { echo "table1: $train missing: build first (tools/setup.sh)" >&2; exit 1; }
-mkdir -p "$(dirname "$results")" "$work"
+curves=$(dirname "$results")/curves
+mkdir -p "$(dirname "$results")" "$work" "$curves"
 touch "$results"
 commit=$(git describe --always --dirty 2>/dev/null || echo unknown)
 machine="$(hostname), $(nproc) cores, $(awk -F': ' '/model name/ {print $2; exit}' /proc/cpuinfo)"
@@ -60,22 +68,36 @@ run_one() {  # domain algorithm seed
   n=${episodes:-$(sed -n 's/^episodes *= *\([0-9]*\).*/\1/p' "$preset")}
   rm -f "$work/$name.jsonl"
   start=$(date +%s)
+  local every=$(( n / evals > 0 ? n / evals : 1 ))
   "$train" --config "$preset" --seed "$seed" --episodes "$n" --metrics "$work/$name.jsonl" \
+    --episode_metrics --set "eval_every=$every,periodic_eval_episodes=100" \
     --progress_every_s 300 >"$work/$name.out" 2>"$work/$name.log" || {
     echo "[table1] $name FAILED (log $work/$name.log)" >&2; return 1; }
   local wall=$(( $(date +%s) - start ))
   python3 - "$work/$name.jsonl" "$results" "$domain" "$algorithm" "$seed" "$n" "$preset" "$digest" \
-      "$commit" "$wall" "$machine" <<'PY'
-import fcntl, json, sys, time
-metrics, results, domain, algorithm, seed, n, preset, digest, commit, wall, machine = sys.argv[1:12]
-final = [json.loads(l) for l in open(metrics) if '"final_eval"' in l][-1]
+      "$commit" "$wall" "$machine" "$curves/$name.json" <<'PY'
+import fcntl, json, os, sys, time
+metrics, results, domain, algorithm, seed, n, preset, digest, commit, wall, machine, curve = sys.argv[1:13]
+records = [json.loads(l) for l in open(metrics)]
+final = [r for r in records if r["kind"] == "final_eval"][-1]
+episodes = [r for r in records if r["kind"] == "episode"]
+block = 100
+blocks = [episodes[i:i + block] for i in range(0, len(episodes), block)]
+with open(curve, "w") as f:
+    json.dump({"domain": domain, "algorithm": algorithm, "seed": int(seed), "commit": commit,
+               "preset_sha256": digest, "block": block,
+               "train_return": [round(sum(e["return"] for e in b) / len(b), 6) for b in blocks],
+               "train_goal": [round(sum(e["goal"] for e in b) / len(b), 4) for b in blocks],
+               "evals": [[r["train_episodes"], round(r["mean_return"], 6), round(r["p_goal"], 4)]
+                         for r in records if r["kind"] == "periodic_eval"]}, f)
 line = {"domain": domain, "algorithm": algorithm, "seed": int(seed), "episodes": int(n),
         "preset": preset, "preset_sha256": digest, "commit": commit,
         "greedy_return_mean": final["mean_return"], "greedy_return_std": final["std_return"],
         "p_goal": final["p_goal"], "steps_to_goal": final["mean_steps_to_goal"],
         "steps_to_goal_per_episode": final["steps_to_goal_per_episode"],
         "eval_episodes": final["eval_episodes"], "updates": final["updates"],
-        "wall_s": int(wall), "machine": machine, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+        "wall_s": int(wall), "train_s": round(final["train_s"], 1), "machine": machine, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "curve": os.path.relpath(curve, os.path.dirname(results))}
 with open(results, "a") as f:
     fcntl.flock(f, fcntl.LOCK_EX)
     f.write(json.dumps(line) + "\n")

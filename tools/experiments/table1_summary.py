@@ -3,16 +3,22 @@
 
 Prints, per algorithm, mean ± std over seeds (and the number of seeds) of the greedy score on
 each domain — Platform: return; Goal: P(goal); HFO: P(goal) and steps to goal (per goal
-episode) — next to the paper's Table 1 (read from ../shared/spec/results.md). With --write
-FILE, the table also replaces the part of FILE between <!-- table1:begin --> and
-<!-- table1:end --> (appended when the markers are missing).
+episode) — next to the paper's Table 1 (read from ../shared/spec/results.md). Then, per
+domain, the paper's ordering tested on our seeds: for each pair the paper ranks (adjacent in
+its ordering), our difference of means, Welch's t-test (two-sided p) and a bootstrap 95 %
+interval of the difference (10 000 resamples, fixed seed); a ranking is called reproduced
+only when the interval excludes 0 (and p < 0.05). With --write FILE, the tables also replace
+the parts of FILE between <!-- table1:begin --> and <!-- table1:end --> (appended when the
+markers are missing). Pure Python (no NumPy needed).
 
     /usr/bin/python3 tools/experiments/table1_summary.py [docs/results/table1/results.jsonl]
         [--spec ../shared/spec/results.md] [--write docs/results.md]
 """
 import argparse
 import json
+import math
 import os
+import random
 import re
 import statistics
 import sys
@@ -36,6 +42,113 @@ def paper_table(spec):
         if len(cells) == 5 and cells[0] in NAMES.values():
             rows[cells[0]] = cells[1:]
     return rows
+
+
+def _betacf(a, b, x):
+    """Continued fraction of the regularised incomplete beta function (Numerical Recipes)."""
+    qab, qap, qam = a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > 1e-300 else 1e-300)
+    h = d
+    for m in range(1, 300):
+        m2 = 2 * m
+        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > 1e-300 else 1e-300)
+        c = 1.0 + aa / c if abs(1.0 + aa / c) > 1e-300 else 1e-300
+        h *= d * c
+        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > 1e-300 else 1e-300)
+        c = 1.0 + aa / c if abs(1.0 + aa / c) > 1e-300 else 1e-300
+        delta = d * c
+        h *= delta
+        if abs(delta - 1.0) < 1e-14:
+            break
+    return h
+
+
+def betainc(a, b, x):
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) +
+                     a * math.log(x) + b * math.log(1.0 - x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return front * _betacf(a, b, x) / a
+    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
+
+
+def welch(x, y):
+    """Welch's t statistic, its degrees of freedom and the two-sided p-value."""
+    mx, my = statistics.mean(x), statistics.mean(y)
+    vx, vy = statistics.variance(x) / len(x), statistics.variance(y) / len(y)
+    if vx + vy == 0.0:
+        return (math.inf if mx != my else 0.0), float("nan"), (0.0 if mx != my else 1.0)
+    t = (mx - my) / math.sqrt(vx + vy)
+    df = (vx + vy) ** 2 / ((vx ** 2 / (len(x) - 1) if vx else 0.0) + (vy ** 2 / (len(y) - 1) if vy else 0.0))
+    p = betainc(df / 2.0, 0.5, df / (df + t * t))
+    return t, df, p
+
+
+def bootstrap_ci(x, y, n=10000, seed=12345):
+    """95 % percentile interval of mean(x) − mean(y), resampling each group."""
+    rng = random.Random(seed)
+    diffs = sorted(statistics.mean(rng.choices(x, k=len(x))) - statistics.mean(rng.choices(y, k=len(y)))
+                   for _ in range(n))
+    return diffs[int(0.025 * n)], diffs[int(0.975 * n) - 1]
+
+
+def paper_orderings(spec):
+    """{domain: [algorithm names, best first]} from the spec's sentence on the orderings."""
+    if not os.path.exists(spec):
+        return {}
+    text = " ".join(open(spec).read().split())
+    found = {}
+    for domain, label in (("platform", "Platform"), ("goal", "Goal"), ("hfo", "HFO")):
+        m = re.search(label + r" ((?:[A-Z][A-Za-z-]* > )+[A-Z][A-Za-z-]*)", text)
+        if m:
+            found[domain] = [n.strip() for n in m.group(1).split(">")]
+    return found
+
+
+def ordering_tables(runs, orderings):
+    """Markdown: per domain, the paper's ordering tested pairwise on our seeds."""
+    key_of = {v: k for k, v in NAMES.items()}
+    field_of = {"platform": ("greedy_return_mean", "return"), "goal": ("p_goal", "P(goal)"),
+                "hfo": ("p_goal", "P(goal)")}
+    out = []
+    for domain, order in orderings.items():
+        field, what = field_of[domain]
+        values = {n: [r[field] for r in runs.get((domain, key_of[n]), [])] for n in order}
+        have = [n for n in order if len(values[n]) >= 2]
+        ours = sorted(have, key=lambda n: -statistics.mean(values[n]))
+        out.append(f"**{ {'platform': 'Platform', 'goal': 'Goal', 'hfo': 'HFO'}[domain]}** ({what}). Paper: {' > '.join(order)}. "
+                   f"Ours by mean: {' > '.join(ours) if ours else '(no algorithm with 2 seeds yet)'}.")
+        out.append("")
+        out.append("| paper's pair | ours: difference of means | Welch t (df), p | bootstrap 95 % interval | verdict |")
+        out.append("|---|---|---|---|---|")
+        for a, b in zip(order, order[1:]):
+            x, y = values[a], values[b]
+            if len(x) < 2 or len(y) < 2:
+                out.append(f"| {a} > {b} | — | — | — | needs ≥ 2 seeds of each ({len(x)}, {len(y)}) |")
+                continue
+            t, df, p = welch(x, y)
+            lo, hi = bootstrap_ci(x, y)
+            d = statistics.mean(x) - statistics.mean(y)
+            if lo > 0 and p < 0.05:
+                verdict = "reproduced (significant)"
+            elif hi < 0 and p < 0.05:
+                verdict = "**reversed** (significant)"
+            elif d > 0:
+                verdict = "same direction, not significant"
+            else:
+                verdict = "reversed, not significant"
+            out.append(f"| {a} > {b} | {d:+.3f} ({len(x)} vs {len(y)} seeds) | {t:.2f} ({df:.1f}), {p:.3f} | "
+                       f"[{lo:+.3f}, {hi:+.3f}] | {verdict} |")
+        out.append("")
+    return out
 
 
 def cell(values):
@@ -75,7 +188,14 @@ def main():
     out.append("Budgets run: " + ", ".join(f"{d} {n} episodes" for d, n in episodes) +
                f". Greedy evaluation, 1000 episodes per run (ε = 0, no parameter noise). Source: "
                f"{os.path.relpath(a.results, REPO)}.")
-    text = "\n".join(out)
+    orderings = paper_orderings(a.spec)
+    if orderings:
+        out.append("")
+        out.append("The paper's orderings, tested over our seeds (a ranking counts as reproduced only "
+                   "when the bootstrap interval of the difference excludes 0 and Welch's p < 0.05):")
+        out.append("")
+        out.extend(ordering_tables(runs, orderings))
+    text = "\n".join(out).rstrip("\n")
     print(text)
     if a.write:
         block = f"<!-- table1:begin -->\n{text}\n<!-- table1:end -->"
