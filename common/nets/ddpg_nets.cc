@@ -1,5 +1,7 @@
 #include "common/nets/ddpg_nets.h"
 
+#include "common/status.h"
+
 namespace mpdqn::nets {
 
 DdpgActorImpl::DdpgActorImpl(const DdpgActorConfig& c)
@@ -26,6 +28,17 @@ std::pair<torch::Tensor, torch::Tensor> DdpgActorImpl::forward(torch::Tensor sta
   torch::Tensor alpha = scores_->forward(h);
   torch::Tensor x = params_->forward(h) + passthrough_->forward(state);
   return {alpha, x};
+}
+
+dense::DdpgActor DdpgActorImpl::Dense() {
+  dense::DdpgActor a;
+  a.trunk = trunk_->Dense();
+  a.alpha = DenseLayer(*scores_);
+  a.x = DenseLayer(*params_);
+  a.passthrough = DenseLayer(*passthrough_);
+  a.passthrough.dw = a.passthrough.db = nullptr;
+  MPDQN_CHECK(!a.trunk.layers.empty());  // NetworkConfig::Validate: PA-DDPG has hidden layers
+  return a;
 }
 
 void DdpgActorImpl::SetPassthrough(const torch::Tensor& weight, const torch::Tensor& bias) {

@@ -26,6 +26,8 @@ class DdpgActorImpl : public torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> forward(torch::Tensor state);
   void SetPassthrough(const torch::Tensor& weight, const torch::Tensor& bias);
   const DdpgActorConfig& config() const { return config_; }
+  // A view of the weights (and gradients, where defined) for the dense kernels.
+  dense::DdpgActor Dense();
 
  private:
   DdpgActorConfig config_;
@@ -51,6 +53,8 @@ class DdpgCriticImpl : public torch::nn::Module {
   // Q [B, 1].
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& scores,
                         const torch::Tensor& params);
+  // The MLP on [s, α, x] for the dense kernels.
+  dense::Mlp Dense() { return mlp_->Dense(); }
 
  private:
   Mlp mlp_;

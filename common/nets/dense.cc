@@ -403,4 +403,35 @@ void QBackward(const QNet& q, const float* s, const float* x, int64_t b, const f
   }
 }
 
+void DdpgActorForward(const DdpgActor& actor, const float* s, int64_t b, DdpgActorTape* tape,
+                      float* alpha, float* x) {
+  const float* h = Forward(actor.trunk, s, b, &tape->trunk);
+  const int64_t hs = actor.trunk.out();
+  LinearForward(actor.alpha, h, hs, b, alpha);
+  LinearForward(actor.x, h, hs, b, x);
+  Resize(tape->scratch, b * actor.x.out);
+  LinearForward(actor.passthrough, s, actor.passthrough.in, b, tape->scratch.data());
+  const int64_t n = b * actor.x.out;
+  for (int64_t i = 0; i < n; ++i) x[i] = x[i] + tape->scratch[i];
+}
+
+void DdpgActorBackward(const DdpgActor& actor, const float* s, int64_t b, const float* dalpha,
+                       const float* dx, DdpgActorTape* tape) {
+  const float* h = tape->trunk.out.back().data();
+  const int64_t hs = actor.trunk.out();
+  for (const auto& [layer, dy] : {std::pair{&actor.alpha, dalpha}, std::pair{&actor.x, dx}}) {
+    if (layer->dw) {
+      GemmTNAccumulate(layer->out, layer->in, b, dy, layer->out, h, hs, layer->dw, layer->in);
+      AddColumnSums(dy, b, layer->out, layer->db);
+    }
+  }
+  // dh = dα·W_α + dx·W_x
+  Resize(tape->dh, b * hs);
+  Resize(tape->scratch, b * hs);
+  GemmNN(b, hs, actor.alpha.out, dalpha, actor.alpha.out, actor.alpha.w, hs, tape->dh.data(), hs);
+  GemmNN(b, hs, actor.x.out, dx, actor.x.out, actor.x.w, hs, tape->scratch.data(), hs);
+  for (int64_t i = 0; i < b * hs; ++i) tape->dh[i] = tape->dh[i] + tape->scratch[i];
+  Backward(actor.trunk, s, b, tape->dh.data(), &tape->trunk, nullptr, true);
+}
+
 }  // namespace mpdqn::nets::dense

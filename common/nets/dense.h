@@ -77,6 +77,18 @@ struct QTape {
   std::vector<float> state_pre, wx_t, dwx_t, state_grad;
 };
 
+// PA-DDPG's actor: h = trunk(s), α = h·W_αᵀ + b_α, x = h·W_xᵀ + b_x + passthrough(s); the
+// passthrough is never trained.
+struct DdpgActor {
+  Mlp trunk;  // its hidden layers (at least one, NetworkConfig::Validate), all activated
+  Layer alpha, x, passthrough;
+};
+
+struct DdpgActorTape {
+  MlpTape trunk;
+  std::vector<float> dh, scratch;
+};
+
 // Forward over n rows of x [n, in]; the result is tape->out.back() ([n, out]).
 const float* Forward(const Mlp& mlp, const float* x, int64_t n, MlpTape* tape);
 // Backward of the last Forward on the same x: dy [n, out] is the gradient of the output. Adds
@@ -97,6 +109,14 @@ void QForward(const QNet& q, const float* s, const float* x, int64_t b, QTape* t
 // when param_grads, dx [B, P] written when non-null.
 void QBackward(const QNet& q, const float* s, const float* x, int64_t b, const float* dq,
                QTape* tape, float* dx, bool param_grads);
+
+// α [B, K] and x [B, P] for states s [B, S].
+void DdpgActorForward(const DdpgActor& actor, const float* s, int64_t b, DdpgActorTape* tape,
+                      float* alpha, float* x);
+// Backward of the last DdpgActorForward on the same s: adds the parameter gradients of both
+// heads and the trunk for the output gradients dα [B, K] and dx [B, P].
+void DdpgActorBackward(const DdpgActor& actor, const float* s, int64_t b, const float* dalpha,
+                       const float* dx, DdpgActorTape* tape);
 
 }  // namespace dense
 }  // namespace mpdqn::nets

@@ -38,7 +38,7 @@ struct AgentConfig {
   bool indexed = false;
   bool zero_index_gradients = false;
   bool inverting_gradients = true;  // the reference always inverts (its flag is ignored)
-  // P-DQN family on the CPU: run the update with the dense kernels (common/nets/dense.h)
+  // On the CPU (P-DQN family and PA-DDPG): run the update with the dense kernels (common/nets/dense.h)
   // instead of LibTorch autograd. Same maths; the autograd path serves CUDA and tests.
   bool dense_kernels = true;
   // P-DQN and MP-DQN: draw the initial weights in the reference's construction order after

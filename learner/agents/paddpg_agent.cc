@@ -4,11 +4,38 @@
 #include <torch/nn/functional/loss.h>
 
 #include "absl/strings/str_cat.h"
+#include "common/status.h"
 
 namespace mpdqn::learner {
 namespace {
 void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
   TraceTensor(trace, key, t);
+}
+
+// A traced copy of a dense buffer (no-op without a trace).
+void Trace(UpdateTrace* trace, const std::string& key, const std::vector<float>& v,
+           std::vector<int64_t> shape) {
+  if (trace) {
+    trace->values[key] =
+        torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+  }
+}
+
+void TraceScalar(UpdateTrace* trace, const std::string& key, double v) {
+  if (trace) trace->values[key] = torch::tensor(static_cast<float>(v));
+}
+
+// Rows [s | a | x] of the critic's input.
+void Concat(const float* s, int64_t ss, const float* a, int64_t as, const float* x, int64_t xs,
+            int64_t n, std::vector<float>* out) {
+  const int64_t w = ss + as + xs;
+  out->resize(static_cast<size_t>(n * w));
+  for (int64_t i = 0; i < n; ++i) {
+    float* row = out->data() + i * w;
+    std::copy(s + i * ss, s + (i + 1) * ss, row);
+    std::copy(a + i * as, a + (i + 1) * as, row + ss);
+    std::copy(x + i * xs, x + (i + 1) * xs, row + ss + as);
+  }
 }
 }  // namespace
 
@@ -19,7 +46,12 @@ PaddpgAgent::PaddpgAgent(const AgentConfig& config, torch::Device device, uint64
   high_ = torch::full({n}, 1.0f).to(device_);
 }
 
-UpdateStats PaddpgAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
+UpdateStats PaddpgAgent::Update(const Batch& batch, UpdateTrace* trace) {
+  if (device_.is_cpu() && config_.dense_kernels) return UpdateDense(batch, trace);
+  return UpdateAutograd(batch, trace);
+}
+
+UpdateStats PaddpgAgent::UpdateAutograd(const Batch& cpu_batch, UpdateTrace* trace) {
   const Batch b = cpu_batch.To(device_);
   nets::DdpgActor& actor = online_->ddpg_actor();
   nets::DdpgCritic& critic = online_->critic();
@@ -75,6 +107,145 @@ UpdateStats PaddpgAgent::Update(const Batch& cpu_batch, UpdateTrace* trace) {
   stats.actor_grad_norm = actor_net_.ClipAndStep(config_.clip_grad, trace, "actor_step");
   stats.actor_objective = objective.item<double>();
   Trace(trace, "actor_step.surrogate_loss", out.sum());
+
+  actor_net_.SoftUpdate();
+  q_net_.SoftUpdate();
+  ++updates_;
+  return stats;
+}
+
+// The update above, step for step, on the dense kernels: the same expressions in float32
+// (a few sums in another order, within the parity tolerances), the same traces.
+UpdateStats PaddpgAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
+  namespace dense = nets::dense;
+  const int64_t n = batch.size(), k = config_.networks.num_actions();
+  const int64_t p = config_.networks.param_size(), ss = config_.networks.state_size;
+  const int64_t ax_size = k + p;
+  const torch::Tensor states = batch.states.contiguous(), next_states = batch.next_states.contiguous();
+  const torch::Tensor scores = batch.scores.contiguous(), params = batch.params.contiguous();
+  const torch::Tensor rewards = batch.rewards.contiguous(), terminals = batch.terminals.contiguous();
+  const torch::Tensor returns = batch.returns.contiguous();
+  MPDQN_CHECK(scores.size(0) == n && scores.size(1) == k);
+  const float* s = states.data_ptr<float>();
+  const float* ns = next_states.data_ptr<float>();
+  DenseScratch& w = dense_;
+  auto sized = [](std::vector<float>& v, int64_t size) -> float* {
+    v.resize(static_cast<size_t>(size));
+    return v.data();
+  };
+  dense::DdpgActor actor = online_->ddpg_actor()->Dense();
+  dense::Mlp critic = online_->critic()->Dense();
+  UpdateStats stats;
+
+  // Critic step on r + (1 − d)γ Q'(s', μ'(s')).
+  {
+    const dense::DdpgActor actor_target = target_->ddpg_actor()->Dense();
+    const dense::Mlp critic_target = target_->critic()->Dense();
+    float* next_alpha = sized(w.next_alpha, n * k);
+    float* next_x = sized(w.next_x, n * p);
+    dense::DdpgActorForward(actor_target, ns, n, &w.actor_tape, next_alpha, next_x);
+    Concat(ns, ss, next_alpha, k, next_x, p, n, &w.input);
+    const float* q = dense::Forward(critic_target, w.input.data(), n, &w.critic_tape);
+    w.next_q.assign(q, q + n);
+  }
+  const float* r = rewards.data_ptr<float>();
+  const float* d = terminals.data_ptr<float>();
+  const float* g = returns.data_ptr<float>();
+  const float gamma = static_cast<float>(config_.gamma);
+  const float beta = static_cast<float>(config_.beta);
+  const float one_minus_beta = static_cast<float>(1.0 - config_.beta);
+  std::vector<float> off_policy(n);
+  float* target = sized(w.target, n);
+  for (int64_t i = 0; i < n; ++i) {
+    off_policy[i] = r[i] + (1.0f - d[i]) * gamma * w.next_q[i];
+    target[i] = config_.beta > 0.0 ? beta * g[i] + one_minus_beta * off_policy[i] : off_policy[i];
+  }
+  Trace(trace, "critic_step.next_actions", w.next_alpha, {n, k});
+  Trace(trace, "critic_step.next_action_parameters", w.next_x, {n, p});
+  Trace(trace, "critic_step.next_q", w.next_q, {n, 1});
+  Trace(trace, "critic_step.off_policy_target", off_policy, {n, 1});
+  Trace(trace, "critic_step.target", w.target, {n, 1});
+  if (config_.beta > 0.0) Trace(trace, "critic_step.n_step_returns", returns.unsqueeze(1));
+
+  Concat(s, ss, scores.data_ptr<float>(), k, params.data_ptr<float>(), p, n, &w.input);
+  {
+    const float* q = dense::Forward(critic, w.input.data(), n, &w.critic_tape);
+    w.q.assign(q, q + n);
+  }
+  float* dq = sized(w.dq, n);
+  double loss = 0.0;
+  const float mse_scale = static_cast<float>(2.0 / n);
+  for (int64_t i = 0; i < n; ++i) {
+    const float diff = w.q[i] - target[i];
+    loss += static_cast<double>(diff) * diff;
+    dq[i] = mse_scale * diff;
+  }
+  loss /= n;
+  q_net_.ZeroGrad();
+  dense::Backward(critic, w.input.data(), n, dq, &w.critic_tape, nullptr, true);
+  stats.q_grad_norm = q_net_.ClipAndStep(config_.clip_grad, trace, "critic_step");
+  stats.q_loss = loss;
+  Trace(trace, "critic_step.q_values", w.q, {n, 1});
+  TraceScalar(trace, "critic_step.loss", loss);
+
+  // Actor step: δ = ∂ mean(Q(s, α̂, x̂)) / ∂(α̂, x̂) through the updated critic, inverted.
+  float* alpha = sized(w.alpha, n * k);
+  float* x = sized(w.x, n * p);
+  dense::DdpgActorForward(actor, s, n, &w.actor_tape, alpha, x);
+  Trace(trace, "actor_step.actions", w.alpha, {n, k});
+  Trace(trace, "actor_step.action_parameters", w.x, {n, p});
+  Concat(s, ss, alpha, k, x, p, n, &w.input);
+  double objective = 0.0;
+  {
+    const float* q = dense::Forward(critic, w.input.data(), n, &w.critic_tape);
+    w.q_hat.assign(q, q + n);
+    for (int64_t i = 0; i < n; ++i) objective += w.q_hat[i];
+    objective /= n;
+  }
+  std::vector<float> dq_hat(n, static_cast<float>(1.0 / n));
+  float* dinput = sized(w.dinput, n * (ss + ax_size));
+  dense::Backward(critic, w.input.data(), n, dq_hat.data(), &w.critic_tape, dinput, false);
+  float* delta = sized(w.delta, n * ax_size);
+  for (int64_t i = 0; i < n; ++i) {
+    std::copy(dinput + i * (ss + ax_size) + ss, dinput + (i + 1) * (ss + ax_size), delta + i * ax_size);
+  }
+  Trace(trace, "actor_step.q", w.q_hat, {n, 1});
+  TraceScalar(trace, "actor_step.J", objective);
+  Trace(trace, "actor_step.delta_a", w.delta, {n, ax_size});
+  if (config_.inverting_gradients) {  // InvertGradients' expressions, element-wise
+    const float* low = low_.data_ptr<float>();
+    const float* high = high_.data_ptr<float>();
+    for (int64_t i = 0; i < n; ++i) {
+      for (int64_t j = 0; j < ax_size; ++j) {
+        float& dl = delta[i * ax_size + j];
+        const float v = j < k ? alpha[i * k + j] : x[i * p + (j - k)];
+        const float range = high[j] - low[j];
+        dl = dl > 0.0f ? dl * ((high[j] - v) / range) : dl * ((v - low[j]) / range);
+      }
+    }
+  }
+  Trace(trace, "actor_step.delta_a_inverted", w.delta, {n, ax_size});
+  // The surrogate −δ·(α, x): its gradient with respect to (α, x) is −δ.
+  float* dalpha = sized(w.dalpha, n * k);
+  float* dx = sized(w.dx, n * p);
+  double surrogate = 0.0;
+  for (int64_t i = 0; i < n; ++i) {
+    for (int64_t j = 0; j < ax_size; ++j) {
+      const float gj = -delta[i * ax_size + j];
+      if (j < k) {
+        dalpha[i * k + j] = gj;
+        surrogate += static_cast<double>(gj) * alpha[i * k + j];
+      } else {
+        dx[i * p + (j - k)] = gj;
+        surrogate += static_cast<double>(gj) * x[i * p + (j - k)];
+      }
+    }
+  }
+  actor_net_.ZeroGrad();
+  dense::DdpgActorBackward(actor, s, n, dalpha, dx, &w.actor_tape);
+  stats.actor_grad_norm = actor_net_.ClipAndStep(config_.clip_grad, trace, "actor_step");
+  stats.actor_objective = objective;
+  TraceScalar(trace, "actor_step.surrogate_loss", surrogate);
 
   actor_net_.SoftUpdate();
   q_net_.SoftUpdate();

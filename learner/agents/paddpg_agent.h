@@ -12,7 +12,18 @@ class PaddpgAgent final : public Agent {
   UpdateStats Update(const Batch& batch, UpdateTrace* trace = nullptr) override;
 
  private:
+  UpdateStats UpdateAutograd(const Batch& batch, UpdateTrace* trace);
+  // The same update on the dense kernels (CPU; AgentConfig::dense_kernels).
+  UpdateStats UpdateDense(const Batch& batch, UpdateTrace* trace);
+
   torch::Tensor low_, high_;  // [K + P]: α and x bounds, all (−1, 1)
+  struct DenseScratch {
+    nets::dense::DdpgActorTape actor_tape;
+    nets::dense::MlpTape critic_tape;
+    std::vector<float> next_alpha, next_x, input, next_q, target, q, dq, alpha, x, q_hat, dinput,
+        delta, dalpha, dx;
+  };
+  DenseScratch dense_;
 };
 
 }  // namespace mpdqn::learner

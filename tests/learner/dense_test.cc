@@ -1,6 +1,6 @@
 // The dense kernels (common/nets/dense.h) against LibTorch autograd on the same weights: every
-// head (single-pass, multi-pass, split), 0–2 hidden layers, both activations, the parameter-
-// loss options and mixed targets. The autograd path is itself checked against the reference
+// head (single-pass, multi-pass, split) and PA-DDPG's actor and critic, 0–2 hidden layers, both
+// activations, the parameter-loss options and mixed targets. The autograd path is itself checked against the reference
 // in agent_parity_test (which runs the dense path too, as the CPU default).
 // Tolerances: float32 sums in a different order.
 //   traced tensors of one update:   |a − b| ≤ 1e−5·max|b| over the tensor (+1e−7)
@@ -86,6 +86,7 @@ AgentConfig MakeConfig(const Case& tc) {
   // updates are a fair comparison of the two paths.
   c.adam_eps = 1e-3;
   ApplyOptions(tc.options, &c);
+  if (tc.algorithm == Algorithm::kPaddpg) c.weighting = ParamLossWeighting::kNone;  // P-DQN only
   return c;
 }
 
@@ -99,6 +100,9 @@ Batch RandomBatch(const AgentConfig& c, int64_t b) {
   batch.rewards = torch::randn({b});
   batch.terminals = (torch::rand({b}) < 0.25).to(torch::kFloat32);
   batch.returns = torch::randn({b});
+  if (c.networks.algorithm == Algorithm::kPaddpg) {  // the actor's α stored with the step
+    batch.scores = torch::rand({b, c.networks.num_actions()}) * 2 - 1;
+  }
   return batch;
 }
 
@@ -149,10 +153,15 @@ TEST_P(DenseAgent, UpdatesMatchAutograd) {
 
 std::vector<Case> Cases() {
   std::vector<Case> out;
-  for (Algorithm a : {Algorithm::kPdqn, Algorithm::kMpdqn, Algorithm::kSpdqn}) {
+  for (Algorithm a : {Algorithm::kPdqn, Algorithm::kMpdqn, Algorithm::kSpdqn, Algorithm::kPaddpg}) {
     for (const std::vector<int64_t>& h : {std::vector<int64_t>{}, {32}, {32, 16}}) {
       for (Activation act : {Activation::kReLU, Activation::kLeakyReLU}) {
-        for (int o = 0; o < 4; ++o) out.push_back({a, h, act, o});
+        for (int o = 0; o < 4; ++o) {
+          // PA-DDPG has no parameter-loss weighting (option 1 would repeat option 0), and its
+          // actor needs a hidden layer.
+          if (a == Algorithm::kPaddpg && (o == 1 || h.empty())) continue;
+          out.push_back({a, h, act, o});
+        }
       }
     }
   }

@@ -103,8 +103,8 @@ int main(int argc, char** argv) {
   for (const auto& device : devices) {
     for (const auto& s : shapes) {
       for (Algorithm a : {Algorithm::kPdqn, Algorithm::kMpdqn, Algorithm::kSpdqn, Algorithm::kPaddpg}) {
-        // P-DQN family on the CPU: the dense kernels (default) and, for comparison, autograd.
-        const bool has_dense = a != Algorithm::kPaddpg && device.is_cpu();
+        // On the CPU: the dense kernels (default) and, for comparison, autograd.
+        const bool has_dense = device.is_cpu();
         for (bool dense : {true, false}) {
           if (dense && !has_dense) continue;
           const std::string name =
