@@ -39,6 +39,13 @@ PY
 grep -q '"algorithm": "qpamdp"' "$dir/q.jsonl" || { echo "FAIL: no Q-PAMDP line"; cat "$dir/q.out"; exit 1; }
 python3 "$repo/tools/experiments/table1_summary.py" "$dir/q.jsonl" >"$dir/q.summary"
 grep -q "| Q-PAMDP (ours) | 0.[0-9]* (1 seed) |" "$dir/q.summary" || { echo "FAIL: Q-PAMDP row"; cat "$dir/q.summary"; exit 1; }
+# An ablation: --set needs --tag; the tagged line is kept apart from Table 1 and compared with
+# the Table 1 run of its seed.
+if "${t1[@]}" --algorithms mpdqn --seeds 1 --set compat_ou_never_reset=true >/dev/null 2>&1; then
+  echo "FAIL: --set without --tag accepted"; exit 1
+fi
+"${t1[@]}" --algorithms mpdqn --seeds 1 --set compat_ou_never_reset=true --tag ou >"$dir/a.out"
+grep -q '"tag": "ou"' "$dir/r.jsonl" || { echo "FAIL: no tagged line"; cat "$dir/a.out"; exit 1; }
 # The summary: our rows beside the paper's, and written between its markers.
 printf '# r\n\n<!-- table1:begin -->\nold\n<!-- table1:end -->\n' >"$dir/doc.md"
 python3 "$repo/tools/experiments/table1_summary.py" "$dir/r.jsonl" --write "$dir/doc.md" >"$dir/summary.out"
@@ -47,4 +54,6 @@ if [[ -f "$repo/../shared/spec/results.md" ]]; then
   grep -q "| MP-DQN (paper) | 0.987 ± 0.039 |" "$dir/summary.out" || { echo "FAIL: the paper's row"; cat "$dir/summary.out"; exit 1; }
 fi
 grep -q "MP-DQN (ours)" "$dir/doc.md" && ! grep -q "^old$" "$dir/doc.md" || { echo "FAIL: --write"; cat "$dir/doc.md"; exit 1; }
+grep -q "| platform | MP-DQN | ou (\`compat_ou_never_reset=true\`) | 1 |" "$dir/summary.out" ||
+  { echo "FAIL: ablation row"; cat "$dir/summary.out"; exit 1; }
 echo "table1_test: summary ok"

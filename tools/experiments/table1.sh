@@ -8,6 +8,8 @@
 #   tools/experiments/table1.sh [--domains "platform goal hfo"] [--algorithms "qpamdp pdqn spdqn mpdqn paddpg"]
 #        [--seeds "1 2 3 4 5"] [--jobs 2] [--max_runs N] [--episodes N (override, for smoke runs)]
 #        [--results docs/results/table1/results.jsonl] [--work runs/table1] [--evals 40]
+#        [--set key=value,... --tag NAME]   (an ablation: overrides applied to every run, the
+#                                            lines carry them and the tag; Table 1 ignores them)
 # Each line: domain, algorithm, seed, episodes, preset and its SHA-256, commit (git describe
 # --dirty), greedy return mean and std, P(goal), steps to goal (per goal episode and over all
 # episodes), updates, wall seconds, machine, date, and its curve file. Every run also makes
@@ -21,6 +23,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 domains="platform goal hfo" algorithms="qpamdp pdqn spdqn mpdqn paddpg" seeds="1 2 3 4 5" jobs=1
 max_runs=0 episodes="" results=docs/results/table1/results.jsonl work=runs/table1 evals=40
+overrides="" tag=""
 while (($#)); do
   case $1 in
     --domains) domains=$2; shift 2 ;;
@@ -32,10 +35,14 @@ while (($#)); do
     --results) results=$2; shift 2 ;;
     --work) work=$2; shift 2 ;;
     --evals) evals=$2; shift 2 ;;
+    --set) overrides=$2; shift 2 ;;
+    --tag) tag=$2; shift 2 ;;
     -h|--help) sed -n 2,14p "$0"; exit 0 ;;
     *) echo "table1: unknown option $1 (--help)" >&2; exit 2 ;;
   esac
 done
+[[ -z $overrides || -n $tag ]] || { echo "table1: --set needs a --tag naming the ablation" >&2; exit 2; }
+[[ $tag =~ ^[A-Za-z0-9_.-]*$ ]] || { echo "table1: --tag: letters, digits, _ . - only" >&2; exit 2; }
 train=${MPDQN_BUILD_DIR:-build}/tools/train/mpdqn-train
 [[ -x $train ]] || { echo "table1: $train missing: build first (tools/setup.sh)" >&2; exit 1; }
 curves=$(dirname "$results")/curves
@@ -45,16 +52,16 @@ commit=$(git describe --always --dirty 2>/dev/null || echo unknown)
 machine="$(hostname), $(nproc) cores, $(awk -F': ' '/model name/ {print $2; exit}' /proc/cpuinfo)"
 
 done_before() {  # domain algorithm seed episodes hash
-  python3 - "$results" "$@" <<'PY'
+  python3 - "$results" "$@" "$overrides" <<'PY'
 import json, sys
-path, domain, algorithm, seed, episodes, digest = sys.argv[1:7]
+path, domain, algorithm, seed, episodes, digest, overrides = sys.argv[1:8]
 for line in open(path):
     line = line.strip()
     if not line:
         continue
     r = json.loads(line)
-    if (r["domain"], r["algorithm"], str(r["seed"]), str(r["episodes"]), r["preset_sha256"]) == \
-            (domain, algorithm, seed, episodes, digest):
+    if (r["domain"], r["algorithm"], str(r["seed"]), str(r["episodes"]), r["preset_sha256"],
+            r.get("overrides", "")) == (domain, algorithm, seed, episodes, digest, overrides):
         sys.exit(0)
 sys.exit(1)
 PY
@@ -62,7 +69,7 @@ PY
 
 run_one() {  # domain algorithm seed
   local domain=$1 algorithm=$2 seed=$3
-  local preset=deploy/configs/${domain}_${algorithm}.conf name=${1}_${2}_seed${3}
+  local preset=deploy/configs/${domain}_${algorithm}.conf name=${1}_${2}${tag:+_$tag}_seed${3}
   local digest n start
   digest=$(sha256sum "$preset" | cut -d' ' -f1)
   n=${episodes:-$(sed -n 's/^episodes *= *\([0-9]*\).*/\1/p' "$preset")}
@@ -70,14 +77,14 @@ run_one() {  # domain algorithm seed
   start=$(date +%s)
   local every=$(( n / evals > 0 ? n / evals : 1 ))
   "$train" --config "$preset" --seed "$seed" --episodes "$n" --metrics "$work/$name.jsonl" \
-    --episode_metrics --set "eval_every=$every,periodic_eval_episodes=100" \
+    --episode_metrics --set "eval_every=$every,periodic_eval_episodes=100${overrides:+,$overrides}" \
     --progress_every_s 300 >"$work/$name.out" 2>"$work/$name.log" || {
     echo "[table1] $name FAILED (log $work/$name.log)" >&2; return 1; }
   local wall=$(( $(date +%s) - start ))
   python3 - "$work/$name.jsonl" "$results" "$domain" "$algorithm" "$seed" "$n" "$preset" "$digest" \
-      "$commit" "$wall" "$machine" "$curves/$name.json" <<'PY'
+      "$commit" "$wall" "$machine" "$curves/$name.json" "$overrides" "$tag" <<'PY'
 import fcntl, json, os, sys, time
-metrics, results, domain, algorithm, seed, n, preset, digest, commit, wall, machine, curve = sys.argv[1:13]
+metrics, results, domain, algorithm, seed, n, preset, digest, commit, wall, machine, curve, overrides, tag = sys.argv[1:15]
 records = [json.loads(l) for l in open(metrics)]
 final = [r for r in records if r["kind"] == "final_eval"][-1]
 episodes = [r for r in records if r["kind"] == "episode"]
@@ -98,10 +105,12 @@ line = {"domain": domain, "algorithm": algorithm, "seed": int(seed), "episodes":
         "eval_episodes": final["eval_episodes"], "updates": final["updates"],
         "wall_s": int(wall), "train_s": round(final["train_s"], 1), "machine": machine, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "curve": os.path.relpath(curve, os.path.dirname(results))}
+if overrides:
+    line["overrides"], line["tag"] = overrides, tag
 with open(results, "a") as f:
     fcntl.flock(f, fcntl.LOCK_EX)
     f.write(json.dumps(line) + "\n")
-print(f"[table1] {domain} {algorithm} seed {seed}: greedy {line['greedy_return_mean']:.4f} "
+print(f"[table1] {domain} {algorithm}{' ' + tag if tag else ''} seed {seed}: greedy {line['greedy_return_mean']:.4f} "
       f"P(goal) {line['p_goal']:.3f} ({wall} s)")
 PY
 }

@@ -151,6 +151,32 @@ def ordering_tables(runs, orderings):
     return out
 
 
+def ablation_table(ablated, latest):
+    """Markdown: each ablation against the Table 1 runs of the same seeds."""
+    out = ["Ablations (tools/experiments/ablations.sh): the same seeds with and without the "
+           "override; Platform: greedy return, Goal and HFO: P(goal).", "",
+           "| domain | algorithm | ablation (override) | seeds | with it | preset (Table 1 run) | difference | Welch p | bootstrap 95 % interval |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    groups = defaultdict(list)
+    for (domain, algorithm, tag, seed), r in sorted(ablated.items()):
+        groups[(domain, algorithm, tag, r["overrides"])].append(r)
+    for (domain, algorithm, tag, overrides), rows in sorted(groups.items()):
+        field = "greedy_return_mean" if domain == "platform" else "p_goal"
+        pairs = [(r[field], latest[(domain, algorithm, r["seed"])][field]) for r in rows
+                 if (domain, algorithm, r["seed"]) in latest]
+        seeds = ", ".join(str(r["seed"]) for r in rows)
+        if len(pairs) < 2:
+            out.append(f"| {domain} | {NAMES[algorithm]} | {tag} (`{overrides}`) | {seeds} | "
+                       f"{cell([r[field] for r in rows])} | needs the Table 1 runs of these seeds | | | |")
+            continue
+        x, y = [p[0] for p in pairs], [p[1] for p in pairs]
+        _, _, p = welch(x, y)
+        lo, hi = bootstrap_ci(x, y)
+        out.append(f"| {domain} | {NAMES[algorithm]} | {tag} (`{overrides}`) | {seeds} | {cell(x)} | {cell(y)} | "
+                   f"{statistics.mean(x) - statistics.mean(y):+.3f} | {p:.3f} | [{lo:+.3f}, {hi:+.3f}] |")
+    return out
+
+
 def cell(values):
     if not values:
         return "—"
@@ -167,9 +193,13 @@ def main():
     a = p.parse_args()
     runs = defaultdict(list)  # (domain, algorithm) → rows, one per seed (the newest line wins)
     latest = {}
+    ablated = {}  # (domain, algorithm, tag, seed) → row
     for line in open(a.results):
         if line.strip():
             r = json.loads(line)
+            if r.get("overrides"):  # an ablation (table1.sh --set/--tag)
+                ablated[(r["domain"], r["algorithm"], r["tag"], r["seed"])] = r
+                continue
             latest[(r["domain"], r["algorithm"], r["seed"])] = r
     for (domain, algorithm, _), r in sorted(latest.items()):
         runs[(domain, algorithm)].append(r)
@@ -195,6 +225,9 @@ def main():
                    "when the bootstrap interval of the difference excludes 0 and Welch's p < 0.05):")
         out.append("")
         out.extend(ordering_tables(runs, orderings))
+    if ablated:
+        out.append("")
+        out.extend(ablation_table(ablated, latest))
     text = "\n".join(out).rstrip("\n")
     print(text)
     if a.write:
