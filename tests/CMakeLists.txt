@@ -19,6 +19,10 @@ if(MPDQN_PYTHON3_FOR_TESTS)
                        ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# mpdqn-sensitivity (Figure 2): multi-pass and split heads are exactly insensitive.
+add_test(NAME sensitivity_tool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/sensitivity_test.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sensitivity_tool PROPERTIES TIMEOUT 300 ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR}")
 # tools/experiments/table1.sh: result lines, resumability, exact reruns (short runs).
 add_test(NAME table1_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/table1_test.sh)
 set_tests_properties(table1_script PROPERTIES TIMEOUT 300 ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR}")
