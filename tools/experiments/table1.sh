@@ -73,6 +73,11 @@ run_one() {  # domain algorithm seed
   local digest n start
   digest=$(sha256sum "$preset" | cut -d' ' -f1)
   n=${episodes:-$(sed -n 's/^episodes *= *\([0-9]*\).*/\1/p' "$preset")}
+  # Two runners on one --work (a second sitting started by mistake) must not write one run's
+  # metrics together: the run holds a lock on its name while it trains.
+  local lock
+  exec {lock}>"$work/$name.lock"
+  flock -n "$lock" || { echo "[table1] $name is being run by another table1.sh, skipped" >&2; return 1; }
   rm -f "$work/$name.jsonl"
   start=$(date +%s)
   local every=$(( n / evals > 0 ? n / evals : 1 ))
