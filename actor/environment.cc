@@ -4,6 +4,17 @@
 #include "env_server/client/env_client.h"
 
 namespace mpdqn::actor {
+
+v1::OpenSessionRequest OpenRequestFor(const std::string& domain,
+                                      const std::map<std::string, std::string>& options,
+                                      int num_envs, uint64_t seed) {
+  v1::OpenSessionRequest open;
+  open.set_domain(domain);
+  open.set_num_envs(num_envs);
+  open.set_seed(seed);
+  for (const auto& [k, v] : options) (*open.mutable_options())[k] = v;
+  return open;
+}
 LocalEnvironment::LocalEnvironment()
     : session_(EnvSessionLimits{1 << 20}, &stats_, /*session_id=*/0) {}
 

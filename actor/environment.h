@@ -3,7 +3,9 @@
 // session logic without transport) or in an env server (RemoteEnvironment, over gRPC).
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "env_server/env_session.h"
@@ -23,6 +25,12 @@ class BatchedEnvironment {
     return opened().observations_size() / opened().spec().observation_size();
   }
 };
+
+// The open request for `num_envs` environments of a domain with its options, seeded `seed`
+// (environment i gets seed + i).
+v1::OpenSessionRequest OpenRequestFor(const std::string& domain,
+                                      const std::map<std::string, std::string>& options,
+                                      int num_envs, uint64_t seed);
 
 // In-process environments through EnvSession (no RPC).
 class LocalEnvironment final : public BatchedEnvironment {

@@ -248,4 +248,16 @@ void TraceTensor(UpdateTrace* trace, const std::string& key, const torch::Tensor
   if (trace) trace->values[key] = t.detach().to(torch::kCPU).clone();
 }
 
+void TraceBuffer(UpdateTrace* trace, const std::string& key, const std::vector<float>& v,
+                 std::vector<int64_t> shape) {
+  if (trace) {
+    trace->values[key] =
+        torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+  }
+}
+
+void TraceScalar(UpdateTrace* trace, const std::string& key, double v) {
+  if (trace) trace->values[key] = torch::tensor(static_cast<float>(v));
+}
+
 }  // namespace mpdqn::learner

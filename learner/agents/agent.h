@@ -121,5 +121,9 @@ torch::Tensor InvertGradients(const torch::Tensor& delta, const torch::Tensor& v
 
 // trace->values[key] = a CPU copy of t (no-op without a trace).
 void TraceTensor(UpdateTrace* trace, const std::string& key, const torch::Tensor& t);
+// The same for a dense kernel's buffer of the given shape, and for a scalar.
+void TraceBuffer(UpdateTrace* trace, const std::string& key, const std::vector<float>& v,
+                 std::vector<int64_t> shape);
+void TraceScalar(UpdateTrace* trace, const std::string& key, double v);
 
 }  // namespace mpdqn::learner

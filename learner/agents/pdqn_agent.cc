@@ -14,18 +14,9 @@ namespace {
 void Trace(UpdateTrace* trace, const std::string& key, const torch::Tensor& t) {
   TraceTensor(trace, key, t);
 }
-
-// A traced copy of a dense buffer (no-op without a trace).
 void Trace(UpdateTrace* trace, const std::string& key, const std::vector<float>& v,
            std::vector<int64_t> shape) {
-  if (trace) {
-    trace->values[key] =
-        torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
-  }
-}
-
-void TraceScalar(UpdateTrace* trace, const std::string& key, double v) {
-  if (trace) trace->values[key] = torch::tensor(static_cast<float>(v));
+  TraceBuffer(trace, key, v, std::move(shape));
 }
 }  // namespace
 

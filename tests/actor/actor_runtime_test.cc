@@ -564,7 +564,9 @@ TEST(RunActor, KeepsTrainingThroughAnEnvServerRestartAndPolicyUpdates) {
           continue;
         }
         ++pieces;
-        if (piece_steps > 0 && d.continues()) EXPECT_EQ(d.actions_size(), piece_steps);
+        if (piece_steps > 0 && d.continues()) {
+          EXPECT_EQ(d.actions_size(), piece_steps);
+        }
         learner::OpenEpisodes::Added a = open.Add(r.actor_id(), r.stream_id(), d, converted[i]);
         if (!a.ends) continue;
         ++assembled;

@@ -208,7 +208,15 @@ def main():
     out = ["| algorithm | " + " | ".join(c[2] for c in COLUMNS) + " |",
            "|---|" + "---|" * len(COLUMNS)]
     for key, name in NAMES.items():
-        ours = [cell([r[field] for r in runs.get((domain, key), [])]) for domain, field, _ in COLUMNS]
+        ours = []
+        for domain, field, _ in COLUMNS:
+            rows = runs.get((domain, key), [])
+            if field == "steps_to_goal":  # per goal episode: undefined without goals
+                rows = [r for r in rows if r["p_goal"] > 0]
+                if not rows and runs.get((domain, key)):
+                    ours.append("n/a (no goals)")
+                    continue
+            ours.append(cell([r[field] for r in rows]))
         theirs = paper.get(name, ["—"] * len(COLUMNS))
         if all(c == "—" for c in ours) and name not in paper:
             continue

@@ -10,8 +10,8 @@
 //   * for the first state whose greedy action is --action, writes every action's Q-value
 //     along a sweep of --sweep_param (the figure).
 // By construction MP-DQN and SP-DQN give no flips and flat Q_k (k ≠ j): Q_k depends on x_k only.
-//   mpdqn-sensitivity --config deploy/configs/platform_pdqn.conf --load runs/pdqn.pt \
-//       --episodes 20 --out runs/pdqn_sensitivity.json
+//   mpdqn-sensitivity --config deploy/configs/platform_pdqn.conf --load runs/pdqn.pt
+//       --episodes 20 --out runs/pdqn_sensitivity.json   (one command line)
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -78,12 +78,9 @@ absl::Status Run() {
   torch::NoGradGuard no_grad;
 
   // The states of greedy episodes on the evaluation seeds.
-  v1::OpenSessionRequest open;
-  open.set_domain(config.domain);
-  open.set_num_envs(1);
-  open.set_seed(seeds::TrainerEvaluation(config.seed));
-  for (const auto& [key, value] : config.domain_options) (*open.mutable_options())[key] = value;
-  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(open));
+  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(actor::OpenRequestFor(
+                                 config.domain, config.domain_options, 1,
+                                 seeds::TrainerEvaluation(config.seed))));
   actor::PolicyActor acting(policy, env->opened(), ExplorationConfig(), 0);
   actor::Collector collector(&acting, env.get());
   actor::EpisodeQuota quota = actor::EpisodeQuota::Total(absl::GetFlag(FLAGS_episodes));

@@ -12,12 +12,7 @@ namespace mpdqn::learner {
 namespace {
 
 v1::OpenSessionRequest OpenRequest(const TrainerConfig& c, int num_envs, uint64_t seed) {
-  v1::OpenSessionRequest open;
-  open.set_domain(c.domain);
-  open.set_num_envs(num_envs);
-  open.set_seed(seed);
-  for (const auto& [k, v] : c.domain_options) (*open.mutable_options())[k] = v;
-  return open;
+  return actor::OpenRequestFor(c.domain, c.domain_options, num_envs, seed);
 }
 
 }  // namespace
