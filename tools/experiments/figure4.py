@@ -60,6 +60,9 @@ def main():
     runs = {}
     for f in files:
         c = json.load(open(f))
+        # Table 1 runs only: an ablation's curve (table1.sh --tag) is <domain>_<algorithm>_<tag>_seed<k>.
+        if c.get("tag") or os.path.basename(f) != f"{c['domain']}_{c['algorithm']}_seed{c['seed']}.json":
+            continue
         runs.setdefault((c["domain"], c["algorithm"]), []).append(c)
     domains = [d for d in a.domains.split() if any(k[0] == d for k in runs)]
     fig, axes = plt.subplots(len(domains), 2, figsize=(12, 3.6 * len(domains)), squeeze=False)
@@ -95,7 +98,7 @@ def main():
     fig.suptitle("Figure 4: mean over seeds, shaded ± one standard error", fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
-    print(f"[figure4] wrote {a.out} ({len(files)} runs: " +
+    print(f"[figure4] wrote {a.out} ({sum(len(v) for v in runs.values())} runs: " +
           ", ".join(f"{d} {NAMES[k]} ×{len(v)}" for (d, k), v in sorted(runs.items())) + ")")
 
 

@@ -97,7 +97,7 @@ block = 100
 blocks = [episodes[i:i + block] for i in range(0, len(episodes), block)]
 with open(curve, "w") as f:
     json.dump({"domain": domain, "algorithm": algorithm, "seed": int(seed), "commit": commit,
-               "preset_sha256": digest, "block": block,
+               "preset_sha256": digest, "block": block, "tag": tag, "overrides": overrides,
                "train_return": [round(sum(e["return"] for e in b) / len(b), 6) for b in blocks],
                "train_goal": [round(sum(e["goal"] for e in b) / len(b), 4) for b in blocks],
                "evals": [[r["train_episodes"], round(r["mean_return"], 6), round(r["p_goal"], 4)]
