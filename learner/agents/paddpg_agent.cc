@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status.h"
+#include "learner/agents/invert_gradients.h"
 
 namespace mpdqn::learner {
 namespace {
@@ -203,17 +204,13 @@ UpdateStats PaddpgAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
   Trace(trace, "actor_step.q", w.q_hat, {n, 1});
   TraceScalar(trace, "actor_step.J", objective);
   Trace(trace, "actor_step.delta_a", w.delta, {n, ax_size});
-  if (config_.inverting_gradients) {  // InvertGradients' expressions, element-wise
-    const float* low = low_.data_ptr<float>();
-    const float* high = high_.data_ptr<float>();
-    for (int64_t i = 0; i < n; ++i) {
-      for (int64_t j = 0; j < ax_size; ++j) {
-        float& dl = delta[i * ax_size + j];
-        const float v = j < k ? alpha[i * k + j] : x[i * p + (j - k)];
-        const float range = high[j] - low[j];
-        dl = dl > 0.0f ? dl * ((high[j] - v) / range) : dl * ((v - low[j]) / range);
-      }
+  if (config_.inverting_gradients) {
+    float* ax = sized(w.ax, n * ax_size);  // [α, x] rows, as the bounds are laid out
+    for (int64_t r = 0; r < n; ++r) {
+      std::copy(alpha + r * k, alpha + (r + 1) * k, ax + r * ax_size);
+      std::copy(x + r * p, x + (r + 1) * p, ax + r * ax_size + k);
     }
+    InvertGradientsInPlace(delta, ax, n, ax_size, low_.data_ptr<float>(), high_.data_ptr<float>());
   }
   Trace(trace, "actor_step.delta_a_inverted", w.delta, {n, ax_size});
   // The surrogate −δ·(α, x): its gradient with respect to (α, x) is −δ.

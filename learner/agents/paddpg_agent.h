@@ -21,7 +21,7 @@ class PaddpgAgent final : public Agent {
     nets::dense::DdpgActorTape actor_tape;
     nets::dense::MlpTape critic_tape;
     std::vector<float> next_alpha, next_x, input, next_q, target, q, dq, alpha, x, q_hat, dinput,
-        delta, dalpha, dx;
+        delta, ax, dalpha, dx;
   };
   DenseScratch dense_;
 };

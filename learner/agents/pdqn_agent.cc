@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status.h"
+#include "learner/agents/invert_gradients.h"
 
 namespace mpdqn::learner {
 namespace {
@@ -261,16 +262,9 @@ UpdateStats PdqnAgent::UpdateDense(const Batch& batch, UpdateTrace* trace) {
   Trace(trace, "actor_step.q", w.q_hat, {n, k_count});
   TraceScalar(trace, "actor_step.J", objective);
   Trace(trace, "actor_step.delta_a", w.delta, {n, p});
-  if (config_.inverting_gradients) {  // InvertGradients' expressions, element-wise
-    const float* low = param_low_.data_ptr<float>();
-    const float* high = param_high_.data_ptr<float>();
-    for (int64_t i = 0; i < n; ++i) {
-      for (int64_t j = 0; j < p; ++j) {
-        float& dl = delta[i * p + j];
-        const float v = x[i * p + j], range = high[j] - low[j];
-        dl = dl > 0.0f ? dl * ((high[j] - v) / range) : dl * ((v - low[j]) / range);
-      }
-    }
+  if (config_.inverting_gradients) {
+    InvertGradientsInPlace(delta, x, n, p, param_low_.data_ptr<float>(),
+                           param_high_.data_ptr<float>());
   }
   Trace(trace, "actor_step.delta_a_inverted", w.delta, {n, p});
   if (config_.zero_index_gradients) {
