@@ -210,10 +210,15 @@ void ParameterPolicy::Mean(int action, const float* observation, double* mean) c
     fs = big.data();
   }
   b.Compute(observation, fs);
+  MeanOf(action, fs, mean);
+}
+
+void ParameterPolicy::MeanOf(int action, const double* features, double* mean) const {
+  const int n = bases_[action].size();
   const double* w = &weights_[offsets_[action]];
   for (int d = 0; d < counts_[action]; ++d) {
     double m = 0.0;
-    for (int i = 0; i < b.size(); ++i) m += w[d * b.size() + i] * fs[i];
+    for (int i = 0; i < n; ++i) m += w[d * n + i] * features[i];
     mean[d] = m;
   }
 }
@@ -233,7 +238,7 @@ void ParameterPolicy::AddLogGradient(int action, const float* observation, const
   const LinearBasis& b = bases_[action];
   std::vector<double> f(b.size()), mean(counts_[action]);
   b.Compute(observation, f.data());
-  Mean(action, observation, mean.data());
+  MeanOf(action, f.data(), mean.data());
   double* g = &grad[offsets_[action]];
   for (int d = 0; d < counts_[action]; ++d) {
     const double diff = param[d] - mean[d];

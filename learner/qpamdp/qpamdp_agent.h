@@ -77,6 +77,8 @@ class ParameterPolicy {
   int count(int action) const { return counts_[action]; }
 
  private:
+  void MeanOf(int action, const double* features, double* mean) const;  // features of action
+
   std::vector<LinearBasis> bases_;
   std::vector<int> counts_, offsets_;
   std::vector<double> variance_;
