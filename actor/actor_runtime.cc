@@ -55,9 +55,11 @@ grpc::Status ActorStatusService::GetStatus(grpc::ServerContext* context,
 std::string ActorSummary::ToJson(const std::string& actor_id) const {
   return absl::StrFormat(
       "{\"actor_id\":\"%s\",\"episodes\":%d,\"steps\":%d,\"unacknowledged\":%d,\"dropped\":%d,"
-      "\"rejected\":%d,\"sessions\":%d,\"mean_return\":%.6g,\"p_goal\":%.6g}",
+      "\"rejected\":%d,\"sessions\":%d,\"mean_return\":%.6g,\"std_return\":%.6g,"
+      "\"p_goal\":%.6g,\"mean_steps_to_goal\":%.6g,\"steps_to_goal_per_episode\":%.6g}",
       absl::CHexEscape(actor_id), accepted_episodes, accepted_steps, unacknowledged, dropped,
-      rejected, sessions, mean_return, p_goal);
+      rejected, sessions, figures.mean_return, figures.std_return, figures.p_goal,
+      figures.mean_steps_to_goal, figures.steps_to_goal_per_episode);
 }
 
 absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atomic<bool>& stop,
@@ -119,8 +121,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
       episode_key[i] = ++last_key;
     }
   };
-  int64_t goals = 0;
-  double return_sum = 0.0;
+  EvaluationTally tally;  // the episodes this actor finished, in mpdqn-train's figures
   Backoff backoff(config.seed, &stop, config.backoff);
   auto publish = [&] {
     absl::MutexLock lock(&figures->mu);
@@ -205,8 +206,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
         data.set_policy_version(f.policy_version);
         sink.Add(data, f.episode.length() - first);
         ++summary.episodes;
-        return_sum += f.summary.episode_return;
-        goals += f.summary.goal;
+        tally.Add(f.summary);
         figures->steps.Add(f.episode.length());
         publish();
         {
@@ -247,10 +247,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
   std::tie(summary.accepted_episodes, summary.accepted_steps) = sink.accepted();
   summary.unacknowledged = sink.unacknowledged();
   summary.rejected = sink.rejected();
-  if (summary.episodes > 0) {
-    summary.mean_return = return_sum / summary.episodes;
-    summary.p_goal = static_cast<double>(goals) / summary.episodes;
-  }
+  summary.figures = tally.Result();
   spdlog::info("{}: {} episodes ({} steps) accepted by the learner, {} in-flight episodes "
                "dropped, {} rejected, {} sessions", config.actor_id, summary.accepted_episodes,
                summary.accepted_steps, summary.dropped, summary.rejected, summary.sessions);

@@ -16,6 +16,7 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "actor/backoff.h"
+#include "actor/evaluation_tally.h"
 #include "common/episode_window.h"
 #include "common/exploration_config.h"
 #include "common/grpc/grpc_util.h"
@@ -85,7 +86,9 @@ struct ActorSummary {
   int64_t dropped = 0;  // in flight in lost sessions
   uint64_t rejected = 0;
   int64_t sessions = 0;
-  double mean_return = 0.0, p_goal = 0.0;
+  // Of the episodes it finished within its quota (those it submitted): return, P(goal)
+  // and both steps-to-goal figures, as mpdqn-train's evaluation reports them.
+  EvaluationResult figures;
   std::string ToJson(const std::string& actor_id) const;
 };
 

@@ -615,6 +615,27 @@ TEST(RunActor, EvaluationSubmitsExactlyMaxEpisodes) {
   EXPECT_EQ(summary->accepted_episodes, 10);
   EXPECT_EQ(learner.episodes().size(), 10u);
   for (const auto& e : learner.episodes()) EXPECT_EQ(e.policy_version(), 7u);
+  // Its figures (what --summary_file reports) are those of the episodes it submitted.
+  double return_sum = 0.0, goal_steps = 0.0;
+  int goals = 0;
+  for (const auto& e : learner.episodes()) {
+    double r = 0.0;
+    for (double x : e.rewards()) r += x;
+    return_sum += r;
+    goals += e.goal_scored();
+    if (e.goal_scored()) goal_steps += e.actions_size();
+  }
+  const EvaluationResult& f = summary->figures;
+  EXPECT_EQ(f.episodes, 10);
+  EXPECT_NEAR(f.mean_return, return_sum / 10, 1e-12);
+  EXPECT_DOUBLE_EQ(f.p_goal, goals / 10.0);
+  EXPECT_NEAR(f.steps_to_goal_per_episode, goal_steps / 10, 1e-12);
+  EXPECT_NEAR(f.mean_steps_to_goal, goals ? goal_steps / goals : 0.0, 1e-12);
+  const std::string json = summary->ToJson("eval");
+  for (const char* key : {"\"mean_return\"", "\"std_return\"", "\"p_goal\"",
+                          "\"mean_steps_to_goal\"", "\"steps_to_goal_per_episode\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing from " << json;
+  }
 }
 
 TEST(RunActor, RefusesAnIncompleteConfig) {

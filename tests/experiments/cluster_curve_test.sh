@@ -16,9 +16,13 @@ r = rows[0]
 assert r["seed"] == 3 and r["piece_steps"] == 1 and r["actors"] == 2, r
 assert r["episodes"] == 60, f"the learner counted {r['episodes']} episodes, want 60"
 assert 0.0 <= r["greedy_return"] <= 1.0 and r["updates"] > 0, r
+assert 0.0 <= r["p_goal"] <= 1.0 and r["steps_to_goal"] >= 0 and r["steps_to_goal_per_episode"] >= 0, r
+assert abs(r["steps_to_goal_per_episode"] - r["p_goal"] * r["steps_to_goal"]) < 1e-3 * max(1.0, r["steps_to_goal"]), r
 print("cluster_curve_script: ok", r)
 PY
 [[ -s $dir/out/3.learner_metrics.jsonl ]] || { echo "FAIL: no learner metrics"; exit 1; }
-grep -q '"mean_return"' "$dir/out/3.eval.json" || { echo "FAIL: no evaluation summary"; exit 1; }
+for key in mean_return p_goal mean_steps_to_goal steps_to_goal_per_episode; do
+  grep -q "\"$key\"" "$dir/out/3.eval.json" || { echo "FAIL: $key missing from the evaluation summary"; exit 1; }
+done
 if pgrep -f "$dir/out" >/dev/null; then echo "FAIL: processes left running"; pgrep -af "$dir/out"; exit 1; fi
 echo "cluster_curve_script: passed"

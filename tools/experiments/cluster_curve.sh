@@ -5,7 +5,8 @@
 # per transition: the reference's), then a greedy evaluation (ε = 0, no parameter noise,
 # --eval-episodes episodes on 50 environments, seed 777). The actors send their episodes in
 # pieces of --piece_steps transitions (0 = whole episodes when they end). Prints per seed:
-# greedy return, the learner's last-100 training return at the end, updates, wall seconds;
+# greedy return, P(goal) and both steps-to-goal figures (per goal episode, over all episodes),
+# the learner's last-100 training return at the end, updates, wall seconds;
 # then the mean. Raw: DIR/<seed>.learner_metrics.jsonl (the learner's status every second),
 # DIR/<seed>.eval.json, DIR/results.jsonl (one line per seed), logs in DIR/logs.
 #   tools/experiments/cluster_curve.sh [--seeds "1 2 3 4 5"] [--episodes 3000] [--actors 1]
@@ -83,11 +84,13 @@ for seed in $seeds; do
   cleanup
   greedy=$(field mean_return <"$out/$seed.eval.json")
   p_goal=$(field p_goal <"$out/$seed.eval.json")
+  steps_goal=$(field mean_steps_to_goal <"$out/$seed.eval.json")
+  steps_all=$(field steps_to_goal_per_episode <"$out/$seed.eval.json")
   updates=$(echo "$status" | field updates)
   received=$(echo "$status" | field episodesReceived)
   recent=$(echo "$status" | field recentReturn)
-  echo "{\"seed\":$seed,\"episodes\":${received:-0},\"actors\":$actors,\"num_envs\":$num_envs,\"piece_steps\":$piece_steps,\"greedy_return\":$greedy,\"p_goal\":$p_goal,\"train_last100\":${recent:-0},\"updates\":${updates:-0},\"wall_s\":$train_s,\"commit\":\"$(git rev-parse --short HEAD)\",\"set\":\"$overrides\"}" >>"$out/results.jsonl"
-  echo "[cluster_curve] seed $seed: greedy $greedy, training last-100 ${recent:-?}, ${updates:-?} updates, ${train_s} s"
+  echo "{\"seed\":$seed,\"episodes\":${received:-0},\"actors\":$actors,\"num_envs\":$num_envs,\"piece_steps\":$piece_steps,\"greedy_return\":$greedy,\"p_goal\":$p_goal,\"steps_to_goal\":${steps_goal:-0},\"steps_to_goal_per_episode\":${steps_all:-0},\"train_last100\":${recent:-0},\"updates\":${updates:-0},\"wall_s\":$train_s,\"commit\":\"$(git rev-parse --short HEAD)\",\"set\":\"$overrides\"}" >>"$out/results.jsonl"
+  echo "[cluster_curve] seed $seed: greedy $greedy, P(goal) $p_goal (steps to goal ${steps_goal:-0}), training last-100 ${recent:-?}, ${updates:-?} updates, ${train_s} s"
 done
 /usr/bin/python3 - "$out/results.jsonl" <<'EOF'
 import json, sys
@@ -95,6 +98,12 @@ rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 g = [r["greedy_return"] for r in rows]
 m = sum(g) / len(g)
 sd = (sum((x - m) ** 2 for x in g) / (len(g) - 1)) ** 0.5 if len(g) > 1 else 0.0
+def mean_sd(xs):
+    m = sum(xs) / len(xs)
+    return m, (sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) ** 0.5 if len(xs) > 1 else 0.0
+pg, pg_sd = mean_sd([r["p_goal"] for r in rows])
+st, st_sd = mean_sd([r.get("steps_to_goal", 0) for r in rows])
 print(f"[cluster_curve] mean greedy return {m:.3f} ± {sd:.3f} over {len(g)} runs "
-      f"(min {min(g):.3f}, max {max(g):.3f})")
+      f"(min {min(g):.3f}, max {max(g):.3f}); P(goal) {pg:.3f} ± {pg_sd:.3f}, "
+      f"steps to goal {st:.1f} ± {st_sd:.1f}")
 EOF
