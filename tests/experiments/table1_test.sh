@@ -56,4 +56,14 @@ fi
 grep -q "MP-DQN (ours)" "$dir/doc.md" && ! grep -q "^old$" "$dir/doc.md" || { echo "FAIL: --write"; cat "$dir/doc.md"; exit 1; }
 grep -q "| platform | MP-DQN | ou (\`compat_ou_never_reset=true\`) | 1 |" "$dir/summary.out" ||
   { echo "FAIL: ablation row"; cat "$dir/summary.out"; exit 1; }
+# HFO's steps column holds both figures (per goal episode / over all episodes, hfo.md §6.2);
+# runs without goals have no per-goal figure.
+for k in 1 2 3; do
+  printf '{"domain": "hfo", "algorithm": "%s", "seed": %d, "episodes": 30000, "greedy_return_mean": 8, "p_goal": %s, "steps_to_goal": %s, "steps_to_goal_per_episode": %s}\n' \
+    mpdqn "$k" "0.9$k" "10$k" "9$k" qpamdp "$k" 0 0 0
+done >"$dir/h.jsonl"
+python3 "$repo/tools/experiments/table1_summary.py" "$dir/h.jsonl" >"$dir/h.summary"
+grep -q "| MP-DQN (ours) | — | — | 0.920 ± 0.010 (3 seeds) | 102.0 ± 1.0 / 92.0 ± 1.0 (3 seeds) |" "$dir/h.summary" &&
+  grep -q "| Q-PAMDP (ours) | — | — | 0.000 ± 0.000 (3 seeds) | n/a (no goals) |" "$dir/h.summary" ||
+  { echo "FAIL: HFO steps column"; cat "$dir/h.summary"; exit 1; }
 echo "table1_test: summary ok"

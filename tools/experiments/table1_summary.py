@@ -2,8 +2,8 @@
 """Table 1 from tools/experiments/table1.sh's results, beside the paper's values.
 
 Prints, per algorithm, mean ± std over seeds (and the number of seeds) of the greedy score on
-each domain — Platform: return; Goal: P(goal); HFO: P(goal) and steps to goal (per goal
-episode) — next to the paper's Table 1 (read from ../shared/spec/results.md). Then, per
+each domain — Platform: return; Goal: P(goal); HFO: P(goal) and both steps-to-goal figures
+(per goal episode / over all episodes, hfo.md §6.2) — next to the paper's Table 1 (read from ../shared/spec/results.md). Then, per
 domain, the paper's ordering tested on our seeds: for each pair the paper ranks (adjacent in
 its ordering), our difference of means, Welch's t-test (two-sided p) and a bootstrap 95 %
 interval of the difference (10 000 resamples, fixed seed); a ranking is called reproduced
@@ -29,7 +29,7 @@ NAMES = {"qpamdp": "Q-PAMDP", "paddpg": "PA-DDPG", "pdqn": "P-DQN", "spdqn": "SP
 COLUMNS = [("platform", "greedy_return_mean", "Platform: return"),
            ("goal", "p_goal", "Goal: P(goal)"),
            ("hfo", "p_goal", "HFO: P(goal)"),
-           ("hfo", "steps_to_goal", "HFO: steps to goal")]
+           ("hfo", "steps_to_goal", "HFO: steps to goal (ours: per goal episode / over all episodes)")]
 
 
 def paper_table(spec):
@@ -177,12 +177,21 @@ def ablation_table(ablated, latest):
     return out
 
 
-def cell(values):
+def cell(values, digits=3, seeds=True):
     if not values:
         return "—"
+    n = f" ({len(values)} seed{'s' if len(values) > 1 else ''})" if seeds else ""
     if len(values) == 1:
-        return f"{values[0]:.3f} (1 seed)"
-    return f"{statistics.mean(values):.3f} ± {statistics.stdev(values):.3f} ({len(values)} seeds)"
+        return f"{values[0]:.{digits}f}{n}"
+    return f"{statistics.mean(values):.{digits}f} ± {statistics.stdev(values):.{digits}f}{n}"
+
+
+def steps_cell(rows):
+    """Both steps-to-goal figures (hfo.md §6.2): per goal-scoring episode / over all episodes."""
+    if not rows:
+        return "—"
+    return (cell([r["steps_to_goal"] for r in rows], 1, seeds=False) + " / " +
+            cell([r["steps_to_goal_per_episode"] for r in rows], 1))
 
 
 def main():
@@ -216,6 +225,8 @@ def main():
                 if not rows and runs.get((domain, key)):
                     ours.append("n/a (no goals)")
                     continue
+                ours.append(steps_cell(rows))
+                continue
             ours.append(cell([r[field] for r in rows]))
         theirs = paper.get(name, ["—"] * len(COLUMNS))
         if all(c == "—" for c in ours) and name not in paper:
