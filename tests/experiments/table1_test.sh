@@ -66,4 +66,10 @@ python3 "$repo/tools/experiments/table1_summary.py" "$dir/h.jsonl" >"$dir/h.summ
 grep -q "| MP-DQN (ours) | — | — | 0.920 ± 0.010 (3 seeds) | 102.0 ± 1.0 / 92.0 ± 1.0 (3 seeds) |" "$dir/h.summary" &&
   grep -q "| Q-PAMDP (ours) | — | — | 0.000 ± 0.000 (3 seeds) | n/a (no goals) |" "$dir/h.summary" ||
   { echo "FAIL: HFO steps column"; cat "$dir/h.summary"; exit 1; }
+# The paper's own Welch test of each ranked pair, from its Table 1 (30 runs each; SciPy's
+# ttest_ind_from_stats(0.913, 0.070, 30, 0.883, 0.085, 30, equal_var=False) gives p = 0.1410).
+if [[ -f "$repo/../shared/spec/results.md" ]]; then
+  grep -q "| MP-DQN > P-DQN | +0.030, p = 0.141 | — |" "$dir/h.summary" ||
+    { echo "FAIL: the paper's own test of a pair"; cat "$dir/h.summary"; exit 1; }
+fi
 echo "table1_test: summary ok"

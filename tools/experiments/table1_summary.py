@@ -7,7 +7,8 @@ each domain — Platform: return; Goal: P(goal); HFO: P(goal) and both steps-to-
 domain, the paper's ordering tested on our seeds: for each pair the paper ranks (adjacent in
 its ordering), our difference of means, Welch's t-test (two-sided p) and a bootstrap 95 %
 interval of the difference (10 000 resamples, fixed seed); a ranking is called reproduced
-only when the interval excludes 0 (and p < 0.05). With --write FILE, the tables also replace
+only when the interval excludes 0 (and p < 0.05). Beside it, the same Welch test on the
+paper's own Table 1 cells (mean ± std, 30 runs per algorithm). With --write FILE, the tables also replace
 the parts of FILE between <!-- table1:begin --> and <!-- table1:end --> (appended when the
 markers are missing). Pure Python (no NumPy needed).
 
@@ -80,16 +81,39 @@ def betainc(a, b, x):
     return 1.0 - front * _betacf(b, a, 1.0 - x) / b
 
 
-def welch(x, y):
-    """Welch's t statistic, its degrees of freedom and the two-sided p-value."""
-    mx, my = statistics.mean(x), statistics.mean(y)
-    vx, vy = statistics.variance(x) / len(x), statistics.variance(y) / len(y)
+def welch_from_stats(mx, sx, nx, my, sy, ny):
+    """Welch's t statistic, its degrees of freedom and the two-sided p-value, from each group's
+    mean, standard deviation (n − 1) and size."""
+    vx, vy = sx * sx / nx, sy * sy / ny
     if vx + vy == 0.0:
         return (math.inf if mx != my else 0.0), float("nan"), (0.0 if mx != my else 1.0)
     t = (mx - my) / math.sqrt(vx + vy)
-    df = (vx + vy) ** 2 / ((vx ** 2 / (len(x) - 1) if vx else 0.0) + (vy ** 2 / (len(y) - 1) if vy else 0.0))
+    df = (vx + vy) ** 2 / ((vx ** 2 / (nx - 1) if vx else 0.0) + (vy ** 2 / (ny - 1) if vy else 0.0))
     p = betainc(df / 2.0, 0.5, df / (df + t * t))
     return t, df, p
+
+
+def welch(x, y):
+    """Welch's t-test of two samples."""
+    return welch_from_stats(statistics.mean(x), statistics.stdev(x), len(x),
+                            statistics.mean(y), statistics.stdev(y), len(y))
+
+
+# Table 1's "mean ± std over 30 independent runs per algorithm" (results.md).
+PAPER_RUNS = 30
+
+
+def paper_pair(paper, name_a, name_b, column):
+    """The paper's own difference of means and Welch p for a pair, from its Table 1 cells."""
+    stats = []
+    for name in (name_a, name_b):
+        m = re.match(r"\s*([-+0-9.]+)\s*±\s*([0-9.]+)", paper.get(name, ["—"] * 4)[column])
+        if not m:
+            return "—"
+        stats.append((float(m.group(1)), float(m.group(2))))
+    (ma, sa), (mb, sb) = stats
+    _, _, p = welch_from_stats(ma, sa, PAPER_RUNS, mb, sb, PAPER_RUNS)
+    return f"{ma - mb:+.3f}, p = {p:.3f}"
 
 
 def bootstrap_ci(x, y, n=10000, seed=12345):
@@ -113,8 +137,9 @@ def paper_orderings(spec):
     return found
 
 
-def ordering_tables(runs, orderings):
-    """Markdown: per domain, the paper's ordering tested pairwise on our seeds."""
+def ordering_tables(runs, orderings, paper):
+    """Markdown: per domain, the paper's ordering tested pairwise on our seeds, beside the
+    paper's own difference and its Welch p over its 30 runs per algorithm."""
     key_of = {v: k for k, v in NAMES.items()}
     field_of = {"platform": ("greedy_return_mean", "return"), "goal": ("p_goal", "P(goal)"),
                 "hfo": ("p_goal", "P(goal)")}
@@ -127,12 +152,14 @@ def ordering_tables(runs, orderings):
         out.append(f"**{ {'platform': 'Platform', 'goal': 'Goal', 'hfo': 'HFO'}[domain]}** ({what}). Paper: {' > '.join(order)}. "
                    f"Ours by mean: {' > '.join(ours) if ours else '(no algorithm with 2 seeds yet)'}.")
         out.append("")
-        out.append("| paper's pair | ours: difference of means | Welch t (df), p | bootstrap 95 % interval | verdict |")
-        out.append("|---|---|---|---|---|")
+        out.append("| paper's pair | the paper's difference, Welch p (30 vs 30 runs) | ours: difference of means | Welch t (df), p | bootstrap 95 % interval | verdict |")
+        out.append("|---|---|---|---|---|---|")
+        column = {"platform": 0, "goal": 1, "hfo": 2}[domain]
         for a, b in zip(order, order[1:]):
             x, y = values[a], values[b]
+            theirs = paper_pair(paper, a, b, column)
             if len(x) < 2 or len(y) < 2:
-                out.append(f"| {a} > {b} | — | — | — | needs ≥ 2 seeds of each ({len(x)}, {len(y)}) |")
+                out.append(f"| {a} > {b} | {theirs} | — | — | — | needs ≥ 2 seeds of each ({len(x)}, {len(y)}) |")
                 continue
             t, df, p = welch(x, y)
             lo, hi = bootstrap_ci(x, y)
@@ -145,7 +172,7 @@ def ordering_tables(runs, orderings):
                 verdict = "same direction, not significant"
             else:
                 verdict = "reversed, not significant"
-            out.append(f"| {a} > {b} | {d:+.3f} ({len(x)} vs {len(y)} seeds) | {t:.2f} ({df:.1f}), {p:.3f} | "
+            out.append(f"| {a} > {b} | {theirs} | {d:+.3f} ({len(x)} vs {len(y)} seeds) | {t:.2f} ({df:.1f}), {p:.3f} | "
                        f"[{lo:+.3f}, {hi:+.3f}] | {verdict} |")
         out.append("")
     return out
@@ -241,9 +268,12 @@ def main():
     if orderings:
         out.append("")
         out.append("The paper's orderings, tested over our seeds (a ranking counts as reproduced only "
-                   "when the bootstrap interval of the difference excludes 0 and Welch's p < 0.05):")
+                   "when the bootstrap interval of the difference excludes 0 and Welch's p < 0.05), "
+                   "beside the same test on the paper's own Table 1 (mean ± std of 30 runs each): "
+                   "where the paper's p is large, its ranking is not established by its own runs "
+                   "either. Each pair is tested on its own (no correction for multiple comparisons).")
         out.append("")
-        out.extend(ordering_tables(runs, orderings))
+        out.extend(ordering_tables(runs, orderings, paper))
     if ablated:
         out.append("")
         out.extend(ablation_table(ablated, latest))
