@@ -26,6 +26,9 @@ set_tests_properties(sensitivity_tool PROPERTIES TIMEOUT 300 ENVIRONMENT "MPDQN_
 # tools/experiments/table1.sh: result lines, resumability, exact reruns (short runs).
 add_test(NAME table1_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/table1_test.sh)
 set_tests_properties(table1_script PROPERTIES TIMEOUT 300 ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+# tools/experiments/figure4.py: the PNG and the learning-speed test, on synthetic curves.
+add_test(NAME figure4_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/figure4_test.sh)
+set_tests_properties(figure4_script PROPERTIES TIMEOUT 120)
 # tools/experiments/cluster_curve.sh: a short cluster run in pieces, its result line and cleanup.
 add_test(NAME cluster_curve_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/cluster_curve_test.sh)
 set_tests_properties(cluster_curve_script PROPERTIES TIMEOUT 300 ENVIRONMENT "MPDQN_BUILD_DIR=${CMAKE_BINARY_DIR}")

@@ -7,6 +7,12 @@ evaluations (100 episodes, ε = 0, no parameter noise; mean ± standard error ov
 the paper does not show. The curve files hold 100-episode block means, so the window is 50
 blocks (the first points average fewer).
 
+It also prints the learning speed behind the paper's "MP-DQN learns significantly faster than
+P-DQN": per domain and algorithm, the mean training score (exploration included) over the first
+quarter of the budget and over all of it (the area under the training curve), mean ± std over
+seeds, and MP-DQN against P-DQN with Welch's test (table1_summary.welch) and a bootstrap 95 %
+interval.
+
     /usr/bin/python3 tools/experiments/figure4.py [docs/results/table1/curves] [--out docs/figure4.png]
         [--window 5000] [--domains "platform goal hfo"]
 """
@@ -22,6 +28,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from table1_summary import bootstrap_ci, welch  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 NAMES = {"qpamdp": "Q-PAMDP", "paddpg": "PA-DDPG", "pdqn": "P-DQN", "spdqn": "SP-DQN", "mpdqn": "MP-DQN"}
@@ -45,6 +54,36 @@ def mean_se(rows):
     a = np.array([r[:n] for r in rows])
     se = a.std(axis=0, ddof=1) / np.sqrt(len(rows)) if len(rows) > 1 else np.zeros(n)
     return a.mean(axis=0), se
+
+
+def learning_speed(runs, domains):
+    """Markdown: mean training score over the first quarter and the whole budget, per
+    algorithm, and MP-DQN against P-DQN."""
+    out = ["| domain | algorithm | seeds | training score, first quarter | whole budget |",
+           "|---|---|---|---|---|"]
+    tests = []
+    for domain in domains:
+        field = "train_goal" if domain == "goal" else "train_return"
+        speed = {}
+        for algorithm in NAMES:
+            rs = runs.get((domain, algorithm))
+            if not rs:
+                continue
+            n = min(len(r[field]) for r in rs)
+            q = [float(np.mean(r[field][:max(1, n // 4)])) for r in rs]
+            w = [float(np.mean(r[field][:n])) for r in rs]
+            speed[algorithm] = (q, w)
+            cells = [f"{np.mean(v):.3f} ± {np.std(v, ddof=1):.3f}" if len(v) > 1 else f"{v[0]:.3f}" for v in (q, w)]
+            out.append(f"| {TITLES.get(domain, domain)} | {NAMES[algorithm]} | {len(rs)} | {cells[0]} | {cells[1]} |")
+        if all(k in speed and len(speed[k][0]) >= 2 for k in ("mpdqn", "pdqn")):
+            for i, part in enumerate(("first quarter", "whole budget")):
+                x, y = speed["mpdqn"][i], speed["pdqn"][i]
+                _, _, pv = welch(x, y)
+                lo, hi = bootstrap_ci(x, y)
+                tests.append(f"* {TITLES.get(domain, domain)}, {part}: MP-DQN − P-DQN = "
+                             f"{np.mean(x) - np.mean(y):+.3f}, Welch p = {pv:.3f}, bootstrap 95 % "
+                             f"interval [{lo:+.3f}, {hi:+.3f}] ({len(x)} vs {len(y)} seeds)")
+    return "\n".join(out + [""] + tests)
 
 
 def main():
@@ -98,6 +137,7 @@ def main():
     fig.suptitle("Figure 4: mean over seeds, shaded ± one standard error", fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
+    print(learning_speed(runs, domains))
     print(f"[figure4] wrote {a.out} ({sum(len(v) for v in runs.values())} runs: " +
           ", ".join(f"{d} {NAMES[k]} ×{len(v)}" for (d, k), v in sorted(runs.items())) + ")")
 
