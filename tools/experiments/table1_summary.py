@@ -193,8 +193,10 @@ def ablation_table(ablated, latest):
                  if (domain, algorithm, r["seed"]) in latest]
         seeds = ", ".join(str(r["seed"]) for r in rows)
         if len(pairs) < 2:
+            missing = len(pairs) < len(rows)
             out.append(f"| {domain} | {NAMES[algorithm]} | {tag} (`{overrides}`) | {seeds} | "
-                       f"{cell([r[field] for r in rows])} | needs the Table 1 runs of these seeds | | | |")
+                       f"{cell([r[field] for r in rows])} | "
+                       f"{'needs the Table 1 runs of these seeds' if missing else 'needs ≥ 2 seeds'} | | | |")
             continue
         x, y = [p[0] for p in pairs], [p[1] for p in pairs]
         _, _, p = welch(x, y)
