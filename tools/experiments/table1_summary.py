@@ -3,13 +3,13 @@
 
 Prints, per algorithm, mean ± std over seeds (and the number of seeds) of the greedy score on
 each domain — Platform: return; Goal: P(goal); HFO: P(goal) and both steps-to-goal figures
-(per goal episode / over all episodes, hfo.md §6.2) — next to the paper's Table 1 (read from ../shared/spec/results.md). Then, per
-domain, the paper's ordering tested on our seeds: for each pair the paper ranks (adjacent in
-its ordering), our difference of means, Welch's t-test (two-sided p) and a bootstrap 95 %
-interval of the difference (10 000 resamples, fixed seed); a ranking is called reproduced
-only when the interval excludes 0 (and p < 0.05). Beside it, the same Welch test on the
-paper's own Table 1 cells (mean ± std, 30 runs per algorithm). With --write FILE, the tables also replace
-the parts of FILE between <!-- table1:begin --> and <!-- table1:end --> (appended when the
+(per goal episode / over all episodes, hfo.md §6.2) — next to the paper's Table 1 (read from
+../shared/spec/results.md). Then, per domain, the paper's ordering tested on our seeds: for
+each pair the paper ranks (adjacent in its ordering), our difference of means, Welch's t-test
+(two-sided p) and a bootstrap 95 % interval of the difference (10 000 resamples, fixed seed);
+a ranking is called reproduced only when the interval excludes 0 (and p < 0.05). Beside it,
+the same Welch test on the paper's own Table 1 cells (mean ± std, 30 runs per algorithm).
+With --write FILE, the tables also replace the parts of FILE between <!-- table1:begin --> and <!-- table1:end --> (appended when the
 markers are missing). Pure Python (no NumPy needed).
 
     /usr/bin/python3 tools/experiments/table1_summary.py [docs/results/table1/results.jsonl]
