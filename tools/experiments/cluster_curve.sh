@@ -95,12 +95,11 @@ done
 /usr/bin/python3 - "$out/results.jsonl" <<'EOF'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
-g = [r["greedy_return"] for r in rows]
-m = sum(g) / len(g)
-sd = (sum((x - m) ** 2 for x in g) / (len(g) - 1)) ** 0.5 if len(g) > 1 else 0.0
 def mean_sd(xs):
     m = sum(xs) / len(xs)
     return m, (sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) ** 0.5 if len(xs) > 1 else 0.0
+g = [r["greedy_return"] for r in rows]
+m, sd = mean_sd(g)
 pg, pg_sd = mean_sd([r["p_goal"] for r in rows])
 st, st_sd = mean_sd([r.get("steps_to_goal", 0) for r in rows])
 print(f"[cluster_curve] mean greedy return {m:.3f} ± {sd:.3f} over {len(g)} runs "

@@ -9,8 +9,9 @@ each pair the paper ranks (adjacent in its ordering), our difference of means, W
 (two-sided p) and a bootstrap 95 % interval of the difference (10 000 resamples, fixed seed);
 a ranking is called reproduced only when the interval excludes 0 (and p < 0.05). Beside it,
 the same Welch test on the paper's own Table 1 cells (mean ± std, 30 runs per algorithm).
-With --write FILE, the tables also replace the parts of FILE between <!-- table1:begin --> and <!-- table1:end --> (appended when the
-markers are missing). Pure Python (no NumPy needed).
+With --write FILE, the tables also replace the parts of FILE between <!-- table1:begin -->
+and <!-- table1:end --> (appended when the markers are missing). Pure Python (no NumPy
+needed).
 
     /usr/bin/python3 tools/experiments/table1_summary.py [docs/results/table1/results.jsonl]
         [--spec ../shared/spec/results.md] [--write docs/results.md]
@@ -31,6 +32,9 @@ COLUMNS = [("platform", "greedy_return_mean", "Platform: return"),
            ("goal", "p_goal", "Goal: P(goal)"),
            ("hfo", "p_goal", "HFO: P(goal)"),
            ("hfo", "steps_to_goal", "HFO: steps to goal (ours: per goal episode / over all episodes)")]
+# Each domain's score (its first column): what the orderings and the ablations compare.
+SCORE_COLUMN = {d: i for i, (d, _, _) in reversed(list(enumerate(COLUMNS)))}
+SCORE_FIELD = {d: COLUMNS[i][1] for d, i in SCORE_COLUMN.items()}
 
 
 def paper_table(spec):
@@ -141,11 +145,10 @@ def ordering_tables(runs, orderings, paper):
     """Markdown: per domain, the paper's ordering tested pairwise on our seeds, beside the
     paper's own difference and its Welch p over its 30 runs per algorithm."""
     key_of = {v: k for k, v in NAMES.items()}
-    field_of = {"platform": ("greedy_return_mean", "return"), "goal": ("p_goal", "P(goal)"),
-                "hfo": ("p_goal", "P(goal)")}
     out = []
     for domain, order in orderings.items():
-        field, what = field_of[domain]
+        field = SCORE_FIELD[domain]
+        what = "return" if field == "greedy_return_mean" else "P(goal)"
         values = {n: [r[field] for r in runs.get((domain, key_of[n]), [])] for n in order}
         have = [n for n in order if len(values[n]) >= 2]
         ours = sorted(have, key=lambda n: -statistics.mean(values[n]))
@@ -154,10 +157,9 @@ def ordering_tables(runs, orderings, paper):
         out.append("")
         out.append("| paper's pair | the paper's difference, Welch p (30 vs 30 runs) | ours: difference of means | Welch t (df), p | bootstrap 95 % interval | verdict |")
         out.append("|---|---|---|---|---|---|")
-        column = {"platform": 0, "goal": 1, "hfo": 2}[domain]
         for a, b in zip(order, order[1:]):
             x, y = values[a], values[b]
-            theirs = paper_pair(paper, a, b, column)
+            theirs = paper_pair(paper, a, b, SCORE_COLUMN[domain])
             if len(x) < 2 or len(y) < 2:
                 out.append(f"| {a} > {b} | {theirs} | — | — | — | needs ≥ 2 seeds of each ({len(x)}, {len(y)}) |")
                 continue
@@ -188,7 +190,7 @@ def ablation_table(ablated, latest):
     for (domain, algorithm, tag, seed), r in sorted(ablated.items()):
         groups[(domain, algorithm, tag, r["overrides"])].append(r)
     for (domain, algorithm, tag, overrides), rows in sorted(groups.items()):
-        field = "greedy_return_mean" if domain == "platform" else "p_goal"
+        field = SCORE_FIELD[domain]
         pairs = [(r[field], latest[(domain, algorithm, r["seed"])][field]) for r in rows
                  if (domain, algorithm, r["seed"]) in latest]
         seeds = ", ".join(str(r["seed"]) for r in rows)
