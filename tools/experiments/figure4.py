@@ -56,6 +56,11 @@ def mean_se(rows):
     return a.mean(axis=0), se
 
 
+def train_field(domain):
+    """The curve files' training score the paper plots: P(goal) on Goal, return elsewhere."""
+    return "train_goal" if domain == "goal" else "train_return"
+
+
 def learning_speed(runs, domains):
     """Markdown: mean training score over the first quarter and the whole budget, per
     algorithm, and MP-DQN against P-DQN."""
@@ -63,7 +68,7 @@ def learning_speed(runs, domains):
            "|---|---|---|---|---|"]
     tests = []
     for domain in domains:
-        field = "train_goal" if domain == "goal" else "train_return"
+        field = train_field(domain)
         speed = {}
         for algorithm in NAMES:
             rs = runs.get((domain, algorithm))
@@ -115,7 +120,7 @@ def main():
                 continue
             block = rs[0]["block"]
             label = f"{NAMES[algorithm]} ({len(rs)} seed{'s' if len(rs) > 1 else ''})"
-            series = [running(r["train_goal" if goal else "train_return"], max(1, a.window // block)) for r in rs]
+            series = [running(r[train_field(domain)], max(1, a.window // block)) for r in rs]
             m, se = mean_se(series)
             x = (np.arange(len(m)) + 1) * block
             left.plot(x, m, color=COLOURS[algorithm], label=label, lw=1.2)
