@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tools/experiments/table1.sh, short: Platform runs of 40 episodes (P-DQN, MP-DQN, Q-PAMDP), one JSON line each with
 # every field the reproduction needs; a second call skips them (resumable), --max_runs bounds a
-# sitting, and a rerun of a run gives the same numbers (mpdqn-train is deterministic).
+# sitting, a run that a second runner finished meanwhile is not run again, and a rerun of a run
+# gives the same numbers (mpdqn-train is deterministic).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 dir=$(mktemp -d /tmp/mpdqn-table1-test.XXXXXX)
@@ -34,6 +35,26 @@ for k in ("greedy_return_mean", "greedy_return_std", "p_goal", "updates"):
     assert first[k] == again[k], (k, first[k], again[k])
 print("table1_test: ok (3 runs, resumable, curves, rerun without evaluations identical)")
 PY
+# Two runners one after the other: runner A's to-do list holds seeds 1 and 2; while A trains
+# seed 1, runner B runs seed 2 to the end (a wrapper around the real mpdqn-train starts B). A
+# must then skip seed 2, not run it again.
+real=${MPDQN_BUILD_DIR:-$repo/build}
+[[ $real == /* ]] || real=$repo/$real
+mkdir -p "$dir/wrap/tools/train"
+cat >"$dir/wrap/tools/train/mpdqn-train" <<EOF
+#!/usr/bin/env bash
+if [[ " \$* " == *" --seed 1 "* ]]; then
+  MPDQN_BUILD_DIR="$real" "$repo/tools/experiments/table1.sh" --domains platform --episodes 40 \\
+    --algorithms mpdqn --seeds 2 --results "$dir/seq.jsonl" --work "$dir/w" >"$dir/seq-b.out"
+fi
+exec "$real/tools/train/mpdqn-train" "\$@"
+EOF
+chmod +x "$dir/wrap/tools/train/mpdqn-train"
+MPDQN_BUILD_DIR="$dir/wrap" "${t1[@]}" --algorithms mpdqn --seeds "1 2" --results "$dir/seq.jsonl" >"$dir/seq-a.out"
+[[ $(grep -c '"seed": 2' "$dir/seq.jsonl") == 1 && $(grep -c '"seed": 1' "$dir/seq.jsonl") == 1 ]] ||
+  { echo "FAIL: a run finished by another runner was run again"; cat "$dir/seq-a.out" "$dir/seq.jsonl"; exit 1; }
+grep -q "finished by another table1.sh since this one started, skipped" "$dir/seq-a.out" ||
+  { echo "FAIL: no skip message"; cat "$dir/seq-a.out"; exit 1; }
 # Q-PAMDP's row comes from the same script (mpdqn-train's on-policy trainer).
 "${t1[@]}" --algorithms qpamdp --seeds 1 --results "$dir/q.jsonl" >"$dir/q.out"
 grep -q '"algorithm": "qpamdp"' "$dir/q.jsonl" || { echo "FAIL: no Q-PAMDP line"; cat "$dir/q.out"; exit 1; }

@@ -78,6 +78,12 @@ run_one() {  # domain algorithm seed
   local lock
   exec {lock}>"$work/$name.lock"
   flock -n "$lock" || { echo "[table1] $name is being run by another table1.sh, skipped" >&2; return 1; }
+  # The to-do list was made when this runner started: another runner may have finished the
+  # run since (one after the other, which the lock alone does not stop).
+  if done_before "$domain" "$algorithm" "$seed" "$n" "$digest"; then
+    echo "[table1] $domain $algorithm seed $seed ($n episodes): finished by another table1.sh since this one started, skipped"
+    return 0
+  fi
   rm -f "$work/$name.jsonl"
   start=$(date +%s)
   local every=$(( n / evals > 0 ? n / evals : 1 ))
