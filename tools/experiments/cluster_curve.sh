@@ -4,17 +4,19 @@
 # actors × N environments on loopback train for E episodes at the preset's ratio (one update
 # per transition: the reference's), then a greedy evaluation (ε = 0, no parameter noise,
 # --eval-episodes episodes on 50 environments, seed 777). The actors send their episodes in
-# pieces of --piece_steps transitions (0 = whole episodes when they end). Prints per seed:
+# pieces of --piece_steps transitions (0 = whole episodes when they end); the learner publishes a
+# new policy every --publish_every updates (its default: 50). Prints per seed:
 # greedy return, P(goal) and both steps-to-goal figures (per goal episode, over all episodes),
 # the learner's last-100 training return at the end, updates, wall seconds;
 # then the mean. Raw: DIR/<seed>.learner_metrics.jsonl (the learner's status every second),
 # DIR/<seed>.eval.json, DIR/results.jsonl (one line per seed), logs in DIR/logs.
 #   tools/experiments/cluster_curve.sh [--seeds "1 2 3 4 5"] [--episodes 3000] [--actors 1]
-#        [--num_envs 1] [--piece_steps 1] [--eval-episodes 1000] [--set k=v,...]
-#        [--config FILE] [--out DIR]
+#        [--num_envs 1] [--piece_steps 1] [--publish_every 50] [--eval-episodes 1000]
+#        [--set k=v,...] [--config FILE] [--out DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-seeds="1 2 3 4 5" episodes=3000 actors=1 num_envs=1 piece_steps=1 eval_episodes=1000 set=""
+seeds="1 2 3 4 5" episodes=3000 actors=1 num_envs=1 piece_steps=1 publish_every=50
+eval_episodes=1000 set=""
 config=deploy/configs/platform_mpdqn.conf
 out=runs/cluster-curve-$(date +%Y%m%d-%H%M%S)
 while (($#)); do
@@ -24,11 +26,12 @@ while (($#)); do
     --actors) actors=$2; shift 2 ;;
     --num_envs) num_envs=$2; shift 2 ;;
     --piece_steps) piece_steps=$2; shift 2 ;;
+    --publish_every) publish_every=$2; shift 2 ;;
     --eval-episodes) eval_episodes=$2; shift 2 ;;
     --set) set=$2; shift 2 ;;
     --config) config=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
     *) echo "cluster_curve: unknown option $1 (--help)" >&2; exit 2 ;;
   esac
 done
@@ -36,6 +39,7 @@ build=${MPDQN_BUILD_DIR:-build}
 for b in env_server/mpdqn-env-server learner/service/mpdqn-learner actor/mpdqn-actor; do
   [[ -x $build/$b ]] || { echo "cluster_curve: build first (tools/setup.sh): $build/$b" >&2; exit 1; }
 done
+[[ $publish_every =~ ^[1-9][0-9]*$ ]] || { echo "cluster_curve: --publish_every must be a positive integer" >&2; exit 2; }
 ((episodes % actors == 0)) || { echo "cluster_curve: --episodes must be a multiple of --actors" >&2; exit 2; }
 mkdir -p "$out/logs"
 pids=()
@@ -47,7 +51,7 @@ cleanup() {
 trap cleanup EXIT
 # shellcheck source=../../deploy/lib/cluster_util.sh
 source deploy/lib/cluster_util.sh  # wait_port, field, wait_updates_settle
-echo "[cluster_curve] $config, $episodes episodes, $actors actors x $num_envs envs, pieces of $piece_steps, seeds: $seeds -> $out"
+echo "[cluster_curve] $config, $episodes episodes, $actors actors x $num_envs envs, pieces of $piece_steps, policy every $publish_every updates, seeds: $seeds -> $out"
 for seed in $seeds; do
   start=$SECONDS
   rm -f "$out/$seed".*.port "$out/$seed.learner_metrics.jsonl"
@@ -58,7 +62,7 @@ for seed in $seeds; do
   env="127.0.0.1:$(cat "$out/$seed.env.port")"
   overrides="seed=$seed${set:+,$set}"
   "$build/learner/service/mpdqn-learner" --config="$config" --set="$overrides" --port=0 \
-    --env_server="$env" --port_file="$out/$seed.learner.port" \
+    --env_server="$env" --port_file="$out/$seed.learner.port" --publish_every="$publish_every" \
     --metrics="$out/$seed.learner_metrics.jsonl" --metrics_every_s=1 \
     >"$out/logs/$seed.learner.log" 2>&1 &
   pids+=($!)
@@ -89,7 +93,7 @@ for seed in $seeds; do
   updates=$(echo "$status" | field updates)
   received=$(echo "$status" | field episodesReceived)
   recent=$(echo "$status" | field recentReturn)
-  echo "{\"seed\":$seed,\"episodes\":${received:-0},\"actors\":$actors,\"num_envs\":$num_envs,\"piece_steps\":$piece_steps,\"greedy_return\":$greedy,\"p_goal\":$p_goal,\"steps_to_goal\":${steps_goal:-0},\"steps_to_goal_per_episode\":${steps_all:-0},\"train_last100\":${recent:-0},\"updates\":${updates:-0},\"wall_s\":$train_s,\"commit\":\"$(git rev-parse --short HEAD)\",\"set\":\"$overrides\"}" >>"$out/results.jsonl"
+  echo "{\"seed\":$seed,\"episodes\":${received:-0},\"actors\":$actors,\"num_envs\":$num_envs,\"piece_steps\":$piece_steps,\"publish_every\":$publish_every,\"greedy_return\":$greedy,\"p_goal\":$p_goal,\"steps_to_goal\":${steps_goal:-0},\"steps_to_goal_per_episode\":${steps_all:-0},\"train_last100\":${recent:-0},\"updates\":${updates:-0},\"wall_s\":$train_s,\"commit\":\"$(git rev-parse --short HEAD)\",\"set\":\"$overrides\"}" >>"$out/results.jsonl"
   echo "[cluster_curve] seed $seed: greedy $greedy, P(goal) $p_goal (steps to goal ${steps_goal:-0}), training last-100 ${recent:-?}, ${updates:-?} updates, ${train_s} s"
 done
 /usr/bin/python3 - "$out/results.jsonl" <<'EOF'
