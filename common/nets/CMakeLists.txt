@@ -11,9 +11,15 @@ add_library(mpdqn::dense ALIAS mpdqn_dense)
 target_link_libraries(mpdqn_dense PUBLIC mpdqn::common PRIVATE BLAS::BLAS)
 target_include_directories(mpdqn_dense SYSTEM PRIVATE ${MPDQN_CBLAS_INCLUDE_DIR})
 
+# mpdqn::network_config — NetworkConfig, the algorithm names and bounds, NamedTensor: what
+# describes networks and weights, torch-free (the gRPC edges and common/wire use it).
+add_library(mpdqn_network_config STATIC network_config.cc)
+add_library(mpdqn::network_config ALIAS mpdqn_network_config)
+target_link_libraries(mpdqn_network_config PUBLIC mpdqn::common)
+
 # mpdqn::nets — the torch models both actors and the learner need. The only LibTorch code
 # outside learner/.
 add_library(mpdqn_nets STATIC mlp.cc q_network.cc ddpg_nets.cc policy.cc network_options.cc flat_parameters.cc runtime.cc)
 add_library(mpdqn::nets ALIAS mpdqn_nets)
-target_link_libraries(mpdqn_nets PUBLIC mpdqn::common mpdqn::dense ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
+target_link_libraries(mpdqn_nets PUBLIC mpdqn::common mpdqn::network_config mpdqn::dense ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 target_include_directories(mpdqn_nets SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

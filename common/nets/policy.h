@@ -10,41 +10,10 @@
 
 #include "absl/status/statusor.h"
 #include "common/nets/ddpg_nets.h"
+#include "common/nets/network_config.h"
 #include "common/nets/q_network.h"
 
 namespace mpdqn::nets {
-
-enum class Algorithm { kPdqn, kMpdqn, kSpdqn, kPaddpg };
-absl::StatusOr<Algorithm> ParseAlgorithm(const std::string& name);  // pdqn mpdqn spdqn paddpg
-const char* AlgorithmName(Algorithm a);
-absl::StatusOr<Activation> ParseActivation(const std::string& name);  // relu leaky_relu
-const char* ActivationName(Activation a);
-inline bool IsPdqnFamily(Algorithm a) { return a != Algorithm::kPaddpg; }
-QHead HeadOf(Algorithm a);  // P-DQN family only
-
-// Bounds NetworkConfig::Validate enforces (a config may come from another process).
-inline constexpr int64_t kMaxStateSize = 4096;
-inline constexpr size_t kMaxActions = 256;
-inline constexpr int64_t kMaxParameterBlock = 256;
-inline constexpr size_t kMaxHiddenLayers = 8;
-inline constexpr int64_t kMaxHiddenWidth = 8192;
-
-struct NetworkConfig {
-  Algorithm algorithm = Algorithm::kMpdqn;
-  int64_t state_size = 0;
-  std::vector<int64_t> param_sizes;  // P_k per discrete action
-  // P-DQN family: Q-network and parameter actor. PA-DDPG: critic and actor.
-  std::vector<int64_t> q_hidden, actor_hidden;
-  Activation q_activation = Activation::kReLU, actor_activation = Activation::kReLU;
-  double q_output_std = -1.0;     // see MlpConfig::output_init_std
-  double actor_output_std = 1e-4;
-  // Fixed passthrough layer s → x: [P × S] weights and [P] bias (empty = zeros).
-  std::vector<float> passthrough_weight, passthrough_bias;
-
-  int64_t num_actions() const { return static_cast<int64_t>(param_sizes.size()); }
-  int64_t param_size() const;
-  absl::Status Validate() const;
-};
 
 struct GreedyActions {
   torch::Tensor actions;  // [B] int64
@@ -81,12 +50,6 @@ class PolicyNetworksImpl : public torch::nn::Module {
 };
 TORCH_MODULE(PolicyNetworks);
 
-// Named float32 tensors, the unit of weight transfer and checkpoints.
-struct NamedTensor {
-  std::string name;
-  std::vector<int64_t> shape;
-  std::vector<float> data;
-};
 // Every parameter of `modules` (registration order), copied to host memory.
 std::vector<NamedTensor> ExportParameters(const std::vector<torch::nn::Module*>& modules);
 // Copies `tensors` into the parameters of `modules`; InvalidArgument on any name, count or

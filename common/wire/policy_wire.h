@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "common/nets/policy.h"
+#include "common/nets/network_config.h"
 #include "google/protobuf/repeated_ptr_field.h"
 #include "mpdqn/v1/learner_service.pb.h"
 

@@ -1,5 +1,7 @@
 #include "learner/agents/agent.h"
 
+#include <sstream>
+
 #include <torch/nn/init.h>
 #include <torch/nn/modules/linear.h>
 #include <torch/serialize.h>
@@ -178,25 +180,41 @@ double Agent::Trained::ClipAndStep(double clip, UpdateTrace* trace, const std::s
 
 void Agent::SyncTargets() { nets::HardUpdate(*target_, *online_); }
 
+void Agent::WriteArchive(torch::serialize::OutputArchive* archive) {
+  torch::serialize::OutputArchive online, target;
+  online_->save(online);
+  target_->save(target);
+  archive->write("online", online);
+  archive->write("target", target);
+  torch::serialize::OutputArchive adam_q, adam_actor;
+  q_net_.adam.Save(adam_q);
+  actor_net_.adam.Save(adam_actor);
+  archive->write("adam_q", adam_q);
+  archive->write("adam_actor", adam_actor);
+  archive->write("updates", torch::tensor(updates_));
+}
+
 absl::Status Agent::Save(const std::string& path) {
   try {
     torch::serialize::OutputArchive archive;
-    torch::serialize::OutputArchive online, target;
-    online_->save(online);
-    target_->save(target);
-    archive.write("online", online);
-    archive.write("target", target);
-    torch::serialize::OutputArchive adam_q, adam_actor;
-    q_net_.adam.Save(adam_q);
-    actor_net_.adam.Save(adam_actor);
-    archive.write("adam_q", adam_q);
-    archive.write("adam_actor", adam_actor);
-    archive.write("updates", torch::tensor(updates_));
+    WriteArchive(&archive);
     archive.save_to(path);
   } catch (const c10::Error& e) {
     return absl::InternalError(absl::StrCat("saving agent to '", path, "': ", e.what_without_backtrace()));
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<std::string> Agent::SaveToBytes() {
+  try {
+    torch::serialize::OutputArchive archive;
+    WriteArchive(&archive);
+    std::ostringstream out;
+    archive.save_to(out);
+    return std::move(out).str();
+  } catch (const c10::Error& e) {
+    return absl::InternalError(absl::StrCat("saving agent: ", e.what_without_backtrace()));
+  }
 }
 
 absl::Status Agent::Load(const std::string& path) {

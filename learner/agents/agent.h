@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <torch/serialize/output-archive.h>
+
 #include "absl/status/statusor.h"
 #include "common/nets/flat_parameters.h"
 #include "common/nets/policy.h"
@@ -82,9 +84,13 @@ class Agent {
   void SyncTargets();
   // Checkpoint of networks, optimiser state and the update count (not atomic by itself).
   absl::Status Save(const std::string& path);
+  // The same archive in memory: the learner takes it under its update lock and writes it to
+  // disk after letting go.
+  absl::StatusOr<std::string> SaveToBytes();
   absl::Status Load(const std::string& path);
 
  protected:
+  void WriteArchive(torch::serialize::OutputArchive* archive);
   // One trained network: online and target parameters in flat buffers, its optimiser and τ.
   struct Trained {
     torch::nn::Module* online = nullptr;

@@ -1,12 +1,15 @@
-// Learner: the learner process's state without gRPC — LearnerCore (replay, agent, rate limiter)
-// driven by an update thread, episodes submitted by any number of actors (with back-pressure
-// when updates fall behind), versioned policy snapshots for the weight push, evaluation
-// scores, status figures and atomic checkpoints.
+// Learner: the learner process without gRPC, a small coordinator over its parts. It owns the
+// LearnerCore (replay, agent, rate limiter) and the update thread, under the one update lock;
+// the parts do the rest:
+//   EpisodeIntake   — request limits, checks, de-duplication, partial episodes, the journal;
+//   PolicyPublisher — each policy version checked and converted to the wire once;
+//   LearnerStats    — actors, windows, refusals, rates (GetStatus and /metrics);
+//   Recovery        — checkpoints and the journal on disk, and resuming from them.
+// Disk I/O (journal appends, checkpoint files) never runs under the update lock: a slow disk
+// slows the submissions that wait for it, not the updates.
 #pragma once
 
 #include <atomic>
-#include <deque>
-#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -15,12 +18,10 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "common/exploration_config.h"
-#include "common/episode_window.h"
-#include "common/latency_histogram.h"
-#include "common/rate_meter.h"
-#include "learner/storage/checkpoint_store.h"
-#include "learner/storage/episode_journal.h"
-#include "learner/service/open_episodes.h"
+#include "learner/service/episode_intake.h"
+#include "learner/service/learner_stats.h"
+#include "learner/service/policy_publisher.h"
+#include "learner/service/recovery.h"
 #include "learner/training/learner_core.h"
 #include "mpdqn/v1/learner_service.pb.h"
 
@@ -47,19 +48,10 @@ struct LearnerConfig {
   // assembles each episode and inserts it when its last piece arrives (the preset's
   // replay_insert, as in mpdqn-train). Whole episodes are inserted whole either way.
   bool per_step = false;
-  // An actor id unseen for this long is forgotten when the table of kMaxActors ids is full, so
-  // new actors are not refused for good (a client without an id is tracked under its peer
-  // address, new on every connection).
+  // An actor id unseen for this long is forgotten when the table of LearnerStats::kMaxActors
+  // ids is full, so new actors are not refused for good.
   absl::Duration actor_idle_expiry = absl::Minutes(10);
   absl::Status Validate() const;
-};
-
-// An immutable published policy, converted to the wire once (version, weights, and the
-// episode count and ε of its time): every WatchPolicy stream sends this one message; the
-// architecture goes once per stream, beside the first.
-struct PolicySnapshot {
-  uint64_t version = 0;
-  v1::PolicyUpdate update;
 };
 
 class Learner {
@@ -79,119 +71,68 @@ class Learner {
   // Runs up to `max` owed updates in the calling thread, for a Learner that was not Start()ed
   // (the fuzz target); returns how many ran.
   int64_t RunOwedUpdates(int64_t max);
+
+  // Validates and stores (or, for evaluation, scores) the episodes of one request (1 to
+  // EpisodeIntake::kMaxEpisodesPerRequest), all or none. Waits up to `max_wait` for the update
+  // backlog to shrink first; DeadlineExceeded if it does not (not stored). With a `stream_id`,
+  // a request whose (actor_id, stream_id, sequence) was already accepted is acknowledged again
+  // without being stored (an actor's resend after a reconnect). A training request is
+  // journalled (when there is a journal) before it is stored; if that fails it is refused
+  // (Unavailable: the actor resends it). Refusals are counted by kind in GetStatus.
+  absl::Status Submit(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
+                      absl::Duration max_wait);
+  // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
+  std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
+                                                      absl::Duration max_wait) {
+    return publisher_.Wait(known_version, max_wait);
+  }
+  uint64_t versions_published() const { return publisher_.published(); }
+  const nets::NetworkConfig& networks() const { return config_.core.agent.networks; }
+  uint64_t global_episodes() const { return intake_.global_episodes(); }
+  double epsilon() const { return config_.epsilon.Value(global_episodes()); }
+  int64_t updates() const { return figures_.updates.load(); }
   // The last update's figures (q_loss, actor_objective), as GetStatus reports them.
   std::pair<double, double> last_losses() const {
     return {figures_.q_loss.load(), figures_.actor_objective.load()};
   }
-
-  // Validates and stores (or, for evaluation, scores) the episodes of one request (1 to
-  // kMaxEpisodesPerRequest), all or none: one invalid episode rejects them all. Waits up to
-  // `max_wait` for the update backlog to shrink first; DeadlineExceeded if it does not (not
-  // stored). With a `stream_id`, a request whose (actor_id, stream_id, sequence) was already
-  // accepted is acknowledged again without being stored (an actor's resend after a reconnect).
-  // Every episode is checked against the learner's own domain and algorithm first
-  // (ValidateEpisode with the replay's limits); refusals are counted by kind in GetStatus.
-  static constexpr int kMaxEpisodesPerRequest = 4096;
-  static constexpr size_t kMaxActorIdBytes = 128;
-  static constexpr size_t kMaxActors = 4096;  // distinct actor ids tracked in status
-  static constexpr int kMaxAbandonedPerRequest = 4096;
-  // A training request is appended to the journal (when there is one) before it is stored;
-  // if that fails it is refused (Unavailable: the actor resends it).
-  absl::Status Submit(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
-                      absl::Duration max_wait);
-  // Policy versions published so far (each converted to the wire once).
-  uint64_t versions_published() const { return versions_published_.load(); }
-  // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
-  std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
-                                                      absl::Duration max_wait);
-  const nets::NetworkConfig& networks() const { return config_.core.agent.networks; }
-  uint64_t global_episodes() const { return global_episodes_.load(); }
-  double epsilon() const { return config_.epsilon.Value(global_episodes()); }
-  void FillStatus(v1::LearnerStatusResponse* out);
-  // Time from a SubmitEpisodes request's arrival to its answer (back-pressure wait included).
-  LatencyHistogram submit_latency;
-  void CountError(const std::string& kind);
-  // Writes checkpoint-<updates>.pt through the CheckpointStore (atomic, newest N kept), with
-  // the episode counts, the journal position and the last accepted sequence of every actor;
-  // then drops the journal files that no kept checkpoint needs.
+  void FillStatus(v1::LearnerStatusResponse* out) const;
+  LearnerStats& stats() { return stats_; }
+  // Writes checkpoint-<updates>.pt (atomic, durable, newest N kept) with the counts, the
+  // journal position and every actor's last accepted sequence; then drops the journal files no
+  // kept checkpoint needs. The weights are copied under the update lock, written after it.
   absl::StatusOr<std::string> WriteCheckpoint();
-  int64_t updates();
 
  private:
   void UpdateLoop();
   void Publish() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
   // Copies the figures GetStatus reports, so status calls never wait for an update.
   void RefreshFigures() ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
-  // A request's episodes converted and checked by the replay's checker, all before any is
-  // stored (`checked` holds views into `episodes`). On the first that fails: InvalidArgument
-  // "episode i: ..." and its `kind`.
-  absl::Status CheckEpisodes(const google::protobuf::RepeatedPtrField<v1::EpisodeData>& data,
-                             std::vector<Episode>* episodes,
-                             std::vector<CheckedEpisode>* checked, std::string* kind) const;
-  // Inserts a checked request's episodes and pieces (all of them; a piece as the preset's
-  // replay_insert says) and counts them in the status figures.
-  void Store(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
-             const std::vector<Episode>& episodes, const std::vector<CheckedEpisode>& checked)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(core_mu_);
-  // What one stored episode or piece adds to the status figures.
-  struct Stored {
-    int64_t steps = 0;
-    bool ends = false, whole = false, goal = false;
-    int64_t length = 0;
-    double episode_return = 0.0;
-    uint64_t policy_version = 0;
-  };
-  void CountStored(const std::string& actor_id, const std::vector<Stored>& stored);
+  // Inserts an accepted request's episodes (EpisodeIntake::Inserter).
+  void Insert(const std::vector<Insertion>& insertions) ABSL_LOCKS_EXCLUDED(core_mu_);
+  // Waits for the rate limiter to take inserts again; DeadlineExceeded or Unavailable.
+  absl::Status AwaitRoom(absl::Duration max_wait) ABSL_LOCKS_EXCLUDED(core_mu_);
 
   const LearnerConfig config_;
   const torch::Device device_;
   const absl::Time start_ = absl::Now();
-  CheckpointStore checkpoints_;
 
-  absl::Mutex core_mu_;
+  absl::Mutex core_mu_;  // the update lock
   std::unique_ptr<LearnerCore> core_ ABSL_GUARDED_BY(core_mu_);
-  // core_'s replay's checker: immutable, used by Submit without core_mu_.
-  const EpisodeChecker* checker_ = nullptr;
   bool stopping_ ABSL_GUARDED_BY(core_mu_) = false;
   std::thread update_thread_;
-
-  absl::Mutex policy_mu_;
-  std::shared_ptr<const PolicySnapshot> policy_ ABSL_GUARDED_BY(policy_mu_);
-
-  std::atomic<uint64_t> global_episodes_{0};
-  std::atomic<uint64_t> versions_published_{0};
   // Submissions waiting for core_mu_; the update loop steps aside for them between updates
   // (a free-running loop would otherwise starve them).
   std::atomic<int> waiting_submissions_{0};
-  // Per actor id: the stream id and highest sequence of its last accepted training episode.
-  std::map<std::string, std::pair<uint64_t, uint64_t>> accepted_sequence_
-      ABSL_GUARDED_BY(core_mu_);
-  std::unique_ptr<EpisodeJournal> journal_ ABSL_GUARDED_BY(core_mu_);
-  OpenEpisodes open_episodes_ ABSL_GUARDED_BY(core_mu_);
-  bool opened_ = false;  // Resume or StartFresh ran
   struct Figures {
-    std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0}, open_episodes{0};
+    std::atomic<int64_t> updates{0}, replay_size{0}, replay_bytes{0};
     std::atomic<double> samples_per_insert{0}, q_loss{0}, actor_objective{0};
   } figures_;
-  RateMeter updates_rate_, episodes_rate_, steps_rate_;
+  bool opened_ = false;  // Resume or StartFresh ran
 
-  struct ActorInfo {
-    absl::Time last_seen;
-    uint64_t episodes = 0, steps = 0, last_version = 0;
-    bool evaluation = false;
-    // The last accepted evaluation request's (stream id, sequence): a resend is not scored twice.
-    std::pair<uint64_t, uint64_t> eval_sequence{0, 0};
-  };
-  // With actors_ full, forgets the ids idle for actor_idle_expiry; true if `actor_id` fits then.
-  bool RoomForActor(const std::string& actor_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(stats_mu_);
-  absl::Mutex stats_mu_;
-  std::map<std::string, ActorInfo> actors_ ABSL_GUARDED_BY(stats_mu_);
-  EpisodeWindow recent_train_ ABSL_GUARDED_BY(stats_mu_);
-  EpisodeWindow recent_eval_ ABSL_GUARDED_BY(stats_mu_);
-  uint64_t eval_episodes_ ABSL_GUARDED_BY(stats_mu_) = 0;
-  std::map<std::string, uint64_t> errors_ ABSL_GUARDED_BY(stats_mu_);
-  std::map<std::string, absl::Time> last_error_log_ ABSL_GUARDED_BY(stats_mu_);
-  uint64_t steps_received_ ABSL_GUARDED_BY(stats_mu_) = 0;
+  LearnerStats stats_;
+  PolicyPublisher publisher_;
+  EpisodeIntake intake_;  // checks with core_'s replay's checker (immutable: no lock)
+  Recovery recovery_;
 };
 
 }  // namespace mpdqn::learner

@@ -162,46 +162,9 @@ absl::Status Run() {
                nets::AlgorithmName(config.core.agent.networks.algorithm), config.domain,
                absl::GetFlag(FLAGS_config), device.str(), server.address, started.port);
   ASSIGN_OR_RETURN(auto metrics_server, metrics::StartMetricsFromFlags([&](metrics::MetricsWriter& w) {
-    v1::LearnerStatusResponse s;
-    learner.FillStatus(&s);
-    const metrics::Labels role = {{"algorithm", s.algorithm()}, {"domain", s.domain()}};
-    w.Counter("mpdqn_learner_updates_total", "Agent updates run", static_cast<double>(s.updates()), role);
-    w.Counter("mpdqn_learner_episodes_received_total", "Training episodes stored",
-              static_cast<double>(s.episodes_received()), role);
-    w.Counter("mpdqn_learner_steps_received_total", "Training transitions stored",
-              static_cast<double>(s.steps_received()), role);
-    w.Counter("mpdqn_learner_eval_episodes_total", "Evaluation episodes scored",
-              static_cast<double>(s.eval_episodes()), role);
-    w.Gauge("mpdqn_learner_replay_size", "Transitions in the replay memory",
-            static_cast<double>(s.replay_size()), role);
-    w.Gauge("mpdqn_learner_open_episodes", "Partial episodes whose last piece has not arrived",
-            static_cast<double>(s.open_episodes()), role);
-    w.Gauge("mpdqn_learner_replay_bytes", "Bytes of the replay memory",
-            static_cast<double>(s.replay_bytes()), role);
-    w.Gauge("mpdqn_learner_samples_per_insert", "Minibatch samples drawn per stored transition",
-            s.samples_per_insert(), role);
-    w.Gauge("mpdqn_learner_policy_version", "Version of the newest published policy",
-            static_cast<double>(s.policy_version()), role);
-    w.Gauge("mpdqn_learner_q_loss", "Q-network loss of the last update", s.q_loss(), role);
-    w.Gauge("mpdqn_learner_actor_objective", "Parameter-actor objective of the last update",
-            s.actor_objective(), role);
-    w.Gauge("mpdqn_learner_epsilon", "Exploration rate sent to actors", s.epsilon(), role);
-    w.Gauge("mpdqn_learner_recent_return", "Training return, last 100 episodes", s.recent_return(), role);
-    w.Gauge("mpdqn_learner_recent_p_goal", "Training P(goal), last 100 episodes", s.recent_p_goal(), role);
-    w.Gauge("mpdqn_learner_eval_return", "Greedy evaluation return, last 100 episodes", s.eval_return(), role);
-    w.Gauge("mpdqn_learner_eval_p_goal", "Greedy evaluation P(goal), last 100 episodes", s.eval_p_goal(), role);
-    w.Gauge("mpdqn_learner_resident_memory_bytes", "Resident memory of the learner process",
-            static_cast<double>(s.resident_memory_bytes()), role);
-    for (const auto& a : s.actors()) {
-      w.Gauge("mpdqn_learner_actor_policy_lag", "Policy versions between the newest and an actor's last episode",
-              static_cast<double>(a.policy_lag()), {{"actor", a.actor_id()}});
-    }
-    for (const auto& e : s.errors()) {
-      w.Counter("mpdqn_learner_refused_requests_total", "Refused requests by kind",
-                static_cast<double>(e.count()), {{"kind", e.kind()}});
-    }
-    w.Histogram("mpdqn_learner_submit_seconds", "Time to answer one SubmitEpisodes request",
-                learner.submit_latency.Take());
+    v1::LearnerStatusResponse status;
+    learner.FillStatus(&status);
+    learner::WriteLearnerMetrics(status, learner.stats().submit_latency.Take(), w);
   }));
   WritePortFile(absl::GetFlag(FLAGS_port_file), started.port);
 

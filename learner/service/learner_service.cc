@@ -8,7 +8,7 @@ namespace mpdqn::learner {
 
 grpc::Status LearnerServiceImpl::Authenticate(const grpc::ServerContext& context) {
   grpc::Status s = CheckAuth(context, auth_token_);
-  if (!s.ok()) learner_->CountError("unauthenticated");
+  if (!s.ok()) learner_->stats().CountError("unauthenticated");
   return s;
 }
 
@@ -24,7 +24,7 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
     const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
     const absl::Time start = absl::Now();
     absl::Status s = learner_->Submit(actor, request, absl::Seconds(30));
-    learner_->submit_latency.Observe(absl::ToDoubleSeconds(absl::Now() - start));
+    learner_->stats().submit_latency.Observe(absl::ToDoubleSeconds(absl::Now() - start));
     response.set_accepted(s.ok());
     if (!s.ok()) StatusToProto(s, response.mutable_error());
     response.set_global_episodes(learner_->global_episodes());

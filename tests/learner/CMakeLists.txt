@@ -16,9 +16,9 @@ target_compile_definitions(training_test PRIVATE MPDQN_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(training_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
 add_executable(learner_parts_test learner_parts_test.cc learner_journal_test.cc
-               partial_episodes_test.cc learner_service_test.cc)
+               partial_episodes_test.cc learner_service_test.cc learner_coordinator_test.cc)
 target_link_libraries(learner_parts_test PRIVATE mpdqn::learner_service mpdqn::policy_wire
-                      GTest::gtest_main)
+                      mpdqn_status_testing GTest::gtest_main)
 target_compile_definitions(learner_parts_test PRIVATE MPDQN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(learner_parts_test DISCOVERY_TIMEOUT 120)
 

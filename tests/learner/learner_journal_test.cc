@@ -429,7 +429,7 @@ TEST(LearnerIdentity, EvaluationResendsCountOnceAndIdleActorIdsExpire) {
     ASSERT_TRUE(l.StartFresh().ok());
     v1::SubmitEpisodesRequest r = Request("", 0, 0, 1);
     r.set_evaluation(true);
-    for (size_t i = 1; i < Learner::kMaxActors; ++i) {
+    for (size_t i = 1; i < LearnerStats::kMaxActors; ++i) {
       ASSERT_TRUE(l.Submit(absl::StrCat("peer-", i), r, absl::Seconds(1)).ok()) << i;
     }
     ASSERT_TRUE(l.Submit("eval-1", r, absl::Seconds(1)).ok());  // the table is full now
