@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
+#include "common/grpc/server_door.h"
 #include "common/status.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -73,6 +74,14 @@ absl::Status ServerConfig::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat("max_threads ", max_threads,
                                                    " (at least 8) or max_streams_per_connection ",
                                                    max_streams_per_connection, " (at least 1)"));
+  }
+  if (max_calls_per_peer < 0 || memory_quota_bytes < (int64_t{16} << 20) ||
+      max_ping_strikes < 1 || max_connection_idle < absl::Seconds(1) ||
+      max_connection_age < absl::Seconds(1) || max_connection_age_grace < absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "server limits: max_calls_per_peer ", max_calls_per_peer, " (>= 0), memory quota ",
+        memory_quota_bytes, " bytes (>= 16 MiB), max_ping_strikes ", max_ping_strikes,
+        " (>= 1), connection idle/age limits of at least 1 s"));
   }
   if (!tls_client_ca_file.empty() && tls_cert_file.empty()) {
     return absl::InvalidArgumentError(
@@ -160,7 +169,25 @@ absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
   builder.SetMaxSendMessageSize(config.max_message_bytes);
   grpc::ResourceQuota quota("mpdqn-server");
   quota.SetMaxThreads(config.max_threads);
+  quota.Resize(static_cast<size_t>(config.memory_quota_bytes));
   builder.SetResourceQuota(quota);
+  auto door = std::make_unique<ServerDoor>(
+      DoorConfig{config.auth_token, config.max_calls_per_peer});
+  ServerDoor* door_view = door.get();
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> creators;
+  creators.push_back(std::move(door));
+  builder.experimental().SetInterceptorCreators(std::move(creators));
+  auto millis = [](absl::Duration d) {
+    return static_cast<int>(std::min<int64_t>(absl::ToInt64Milliseconds(d), INT32_MAX));
+  };
+  if (config.max_connection_idle != absl::InfiniteDuration()) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, millis(config.max_connection_idle));
+  }
+  if (config.max_connection_age != absl::InfiniteDuration()) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, millis(config.max_connection_age));
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS,
+                               millis(config.max_connection_age_grace));
+  }
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, config.max_streams_per_connection);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS,
                              static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_time)));
@@ -168,13 +195,14 @@ absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
                              static_cast<int>(absl::ToInt64Milliseconds(config.keepalive_timeout)));
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 5000);
-  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 0);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, config.max_ping_strikes);
   for (grpc::Service* s : services) builder.RegisterService(s);
   out.server = builder.BuildAndStart();
   if (!out.server || out.port == 0) {
     return absl::UnavailableError(
         absl::StrCat("could not listen on ", host, ":", config.port, " (port in use?)"));
   }
+  out.door = door_view;
   out.server->GetHealthCheckService()->SetServingStatus(true);
   spdlog::info("serving on {}:{} ({})", host, out.port, config.SecurityMode());
   return out;

@@ -44,6 +44,22 @@ struct ServerConfig {
   // concurrent streams per connection.
   int max_threads = 4096;
   int max_streams_per_connection = 256;
+  // Calls one peer address may have open at once, over all its connections (ServerDoor;
+  // 0 = no cap). A local cluster's actors share 127.0.0.1: each holds about three.
+  int max_calls_per_peer = 1024;
+  // Memory gRPC may use for this server's connections and calls (its resource quota); past
+  // it, gRPC refuses new work instead of growing.
+  int64_t memory_quota_bytes = int64_t{512} << 20;
+  // A connection with no open call for this long is closed (GOAWAY; clients reconnect on
+  // their next call). Infinite = never.
+  absl::Duration max_connection_idle = absl::Minutes(5);
+  // A connection older than this is closed after `max_connection_age_grace` more for its open
+  // calls to end. Infinite (the default) = never: actors hold their streams for hours.
+  absl::Duration max_connection_age = absl::InfiniteDuration();
+  absl::Duration max_connection_age_grace = absl::Seconds(30);
+  // Pings without data closer than 5 s apart are strikes; after this many the connection is
+  // closed (GOAWAY "too_many_pings"). Clients of this project ping every keepalive_time.
+  int max_ping_strikes = 2;
   // Refuses non-loopback binds without a token or `insecure`, a token in plaintext on a
   // non-loopback address without `allow_plaintext_token`, half-given TLS, and a client CA
   // without TLS.
@@ -58,13 +74,16 @@ struct ServerConfig {
 // when root owns the file: a secret mounted for a group). chmod 600 passes.
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path);
 
+class ServerDoor;
 struct StartedServer {
   std::unique_ptr<grpc::Server> server;
   int port = 0;  // the bound port
+  ServerDoor* door = nullptr;  // owned by `server`: what its door refused
 };
 
 // Validates `config`, registers `services`, enables the standard health service (status
-// SERVING) and reflection, binds and starts. Unavailable if the port cannot be bound.
+// SERVING) and reflection behind the ServerDoor (the token and the per-peer cap), with the
+// connection limits of `config`, binds and starts. Unavailable if the port cannot be bound.
 absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
                                           const std::vector<grpc::Service*>& services);
 

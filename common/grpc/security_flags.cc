@@ -23,6 +23,17 @@ ABSL_FLAG(std::string, tls_ca, "",
           "Clients: connect with TLS and trust this PEM CA (the server's name or IP must be in "
           "its certificate).");
 
+ABSL_FLAG(int32_t, max_calls_per_peer, 1024,
+          "Servers: calls one peer address may have open at once, over all its connections "
+          "(0 = no cap); beyond it new calls are cancelled.");
+ABSL_FLAG(int64_t, grpc_memory_quota_mb, 512,
+          "Servers: memory gRPC may use for connections and calls (MiB).");
+ABSL_FLAG(double, max_connection_idle_s, 300,
+          "Servers: close a connection with no open call after this many seconds (0 = never).");
+ABSL_FLAG(double, max_connection_age_s, 0,
+          "Servers: close a connection this many seconds old, after 30 s more for its open "
+          "calls (0 = never; actors hold their streams for the whole run).");
+
 namespace mpdqn {
 
 absl::StatusOr<std::string> TokenFromFlags() {
@@ -45,6 +56,13 @@ absl::Status ServerSecurityFromFlags(ServerConfig* server) {
   server->tls_key_file = absl::GetFlag(FLAGS_tls_key);
   server->tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
   server->allow_plaintext_token = absl::GetFlag(FLAGS_allow_plaintext_token);
+  server->max_calls_per_peer = absl::GetFlag(FLAGS_max_calls_per_peer);
+  server->memory_quota_bytes = absl::GetFlag(FLAGS_grpc_memory_quota_mb) << 20;
+  auto seconds_or_never = [](double s) {
+    return s > 0 ? absl::Seconds(s) : absl::InfiniteDuration();
+  };
+  server->max_connection_idle = seconds_or_never(absl::GetFlag(FLAGS_max_connection_idle_s));
+  server->max_connection_age = seconds_or_never(absl::GetFlag(FLAGS_max_connection_age_s));
   return server->Validate();
 }
 

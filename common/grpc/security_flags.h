@@ -11,6 +11,9 @@
 //                                    (mutual TLS)
 //   --tls_ca                         clients: connect with TLS, trusting this CA; the server's
 //                                    name or IP must be in its certificate's SAN
+// and the limits of every server (ServerConfig):
+//   --max_calls_per_peer (1024), --grpc_memory_quota_mb (512), --max_connection_idle_s (300),
+//   --max_connection_age_s (0 = never)
 #pragma once
 
 #include <string>
@@ -21,7 +24,7 @@
 namespace mpdqn {
 
 absl::StatusOr<std::string> TokenFromFlags();
-// Token, certificate, key and client CA for a server this process runs.
+// Token, certificate, key, client CA and limits for a server this process runs.
 absl::Status ServerSecurityFromFlags(ServerConfig* server);
 // Token, CA and (with a CA) client certificate for `target`.
 absl::StatusOr<ChannelConfig> ChannelFromFlags(const std::string& target);

@@ -41,10 +41,13 @@ def binary(*parts):
 
 
 class Server:
-    def __init__(self, argv, workdir, name):
+    def __init__(self, argv, workdir, name, port_flags=("--port_file", "--port=0")):
+        """port_flags: the flag naming the file the bound port is written to, and the one that
+        asks for any free port (None when argv says it)."""
         self.port_file = os.path.join(workdir, f"{name}.port")
         self.log = os.path.join(workdir, f"{name}.log")
-        self.proc = subprocess.Popen(argv + [f"--port_file={self.port_file}", "--port=0"],
+        extra = [f"{port_flags[0]}={self.port_file}"] + ([port_flags[1]] if port_flags[1] else [])
+        self.proc = subprocess.Popen(argv + extra,
                                      stdout=open(self.log, "w"), stderr=subprocess.STDOUT)
         deadline = time.time() + 60
         while time.time() < deadline:

@@ -1,4 +1,5 @@
 #include "common/grpc/grpc_util.h"
+#include "common/grpc/server_door.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -101,6 +102,45 @@ TEST(GrpcUtil, TokenFilesMustBeClosedToOthers) {
   std::remove(path.c_str());
   EXPECT_EQ(ReadTokenFile(path).status().code(), absl::StatusCode::kNotFound);
   ::rmdir(dir);
+}
+
+TEST(GrpcUtil, ServerLimitsAreValidated) {
+  ServerConfig c;
+  c.memory_quota_bytes = 1 << 20;
+  EXPECT_EQ(c.Validate().code(), absl::StatusCode::kInvalidArgument) << "a 1 MiB quota";
+  c = ServerConfig{};
+  c.max_ping_strikes = 0;
+  EXPECT_EQ(c.Validate().code(), absl::StatusCode::kInvalidArgument) << "pings never cut";
+  c = ServerConfig{};
+  c.max_calls_per_peer = -1;
+  EXPECT_FALSE(c.Validate().ok());
+  c = ServerConfig{};
+  c.max_connection_idle = absl::Milliseconds(10);
+  EXPECT_FALSE(c.Validate().ok());
+  c = ServerConfig{};
+  c.max_connection_age = absl::Minutes(30);
+  EXPECT_TRUE(c.Validate().ok());
+}
+
+TEST(ServerDoor, GatesEveryMethodButHealthAndCapsOpenCallsPerAddress) {
+  EXPECT_EQ(ServerDoor::PeerHost("ipv4:127.0.0.1:40404"), "ipv4:127.0.0.1");
+  EXPECT_EQ(ServerDoor::PeerHost("ipv6:[::1]:40404"), "ipv6:[::1]");
+  EXPECT_EQ(ServerDoor::PeerHost("unix:/tmp/s"), "unix:/tmp/s");
+  ServerDoor door(DoorConfig{"t", 2});
+  const std::string reflection = "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo";
+  EXPECT_FALSE(door.Enter(reflection, "ipv4:10.0.0.1", false));
+  EXPECT_TRUE(door.Enter("/grpc.health.v1.Health/Check", "ipv4:10.0.0.1", false))
+      << "health is open";
+  EXPECT_TRUE(door.Enter("/mpdqn.v1.EnvService/GetSpec", "ipv4:10.0.0.1", false))
+      << "its handler answers UNAUTHENTICATED";
+  EXPECT_FALSE(door.Enter(reflection, "ipv4:10.0.0.1", true)) << "two calls open already";
+  EXPECT_TRUE(door.Enter(reflection, "ipv4:10.0.0.2", true)) << "another address";
+  door.Leave("ipv4:10.0.0.1");
+  EXPECT_TRUE(door.Enter(reflection, "ipv4:10.0.0.1", true));
+  EXPECT_EQ(door.counts().unauthenticated, 1u);
+  EXPECT_EQ(door.counts().over_peer_cap, 1u);
+  ServerDoor open(DoorConfig{"", 0});
+  EXPECT_TRUE(open.Enter(reflection, "ipv4:10.0.0.1", false)) << "no token configured";
 }
 
 TEST(GrpcUtil, StatusRoundTrip) {
