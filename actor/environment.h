@@ -1,6 +1,7 @@
 // BatchedEnvironment: N environments stepped together through the EnvService message types,
-// whether they live in this process (LocalEnvironment: an EnvSession, the env server's own
-// session logic without transport) or in an env server (RemoteEnvironment, over gRPC).
+// whether they live in an env server (RemoteEnvironment, over gRPC) or in this process
+// (LocalEnvironment, actor/local_environment.h: its own library, so that mpdqn-actor links no
+// domain code).
 #pragma once
 
 #include <map>
@@ -8,7 +9,6 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "env_server/env_session.h"
 #include "mpdqn/v1/env_service.pb.h"
 
 namespace mpdqn::actor {
@@ -31,22 +31,5 @@ class BatchedEnvironment {
 v1::OpenSessionRequest OpenRequestFor(const std::string& domain,
                                       const std::map<std::string, std::string>& options,
                                       int num_envs, uint64_t seed);
-
-// In-process environments through EnvSession (no RPC).
-class LocalEnvironment final : public BatchedEnvironment {
- public:
-  static absl::StatusOr<std::unique_ptr<LocalEnvironment>> Open(
-      const v1::OpenSessionRequest& open);
-  const v1::OpenSessionResponse& opened() const override { return opened_; }
-  absl::Status Step(const v1::StepRequest& request, v1::StepResponse* response) override;
-
- private:
-  LocalEnvironment();
-  EnvServerStats stats_;
-  EnvSession session_;
-  v1::OpenSessionResponse opened_;
-  v1::SessionRequest request_;
-  v1::SessionResponse response_;
-};
 
 }  // namespace mpdqn::actor

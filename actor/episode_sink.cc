@@ -209,9 +209,9 @@ void EpisodeSink::ReadAcks(Stream* stream) {
 }
 
 bool EpisodeSink::Connect() {
-  auto channel = MakeChannel(config_.channel);
-  if (!channel.ok()) return false;
-  stub_ = v1::LearnerService::NewStub(*channel);
+  auto stub = config_.stubs ? config_.stubs() : ChannelStubFactory(config_.channel)();
+  if (!stub.ok()) return false;
+  stub_ = std::move(*stub);
   context_ = std::make_unique<grpc::ClientContext>();
   PrepareContext(context_.get(), config_.channel, absl::InfiniteDuration());
   stream_ = stub_->SubmitEpisodes(context_.get());

@@ -26,13 +26,15 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "actor/backoff.h"
+#include "actor/learner_stub.h"
 #include "common/grpc/grpc_util.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 
 namespace mpdqn::actor {
 
 struct EpisodeSinkConfig {
-  ChannelConfig channel;
+  ChannelConfig channel;  // the token and the deadline-free stream context
+  LearnerStubFactory stubs;  // empty: ChannelStubFactory(channel)
   std::string actor_id;
   bool evaluation = false;
   size_t window = 4;          // requests in flight (at least 1)
@@ -89,7 +91,7 @@ class EpisodeSink {
     int64_t episodes = 0;  // that the request completes (whole, or last pieces)
   };
   using Stream =
-      grpc::ClientReaderWriter<v1::SubmitEpisodesRequest, v1::SubmitEpisodesResponse>;
+      grpc::ClientReaderWriterInterface<v1::SubmitEpisodesRequest, v1::SubmitEpisodesResponse>;
 
   bool Drain(size_t max_pending, absl::Time deadline, bool stop_on_signal);
   bool WriteQueued();
@@ -103,7 +105,7 @@ class EpisodeSink {
   const size_t window_;
   const uint64_t stream_id_;
   Backoff backoff_;
-  std::unique_ptr<v1::LearnerService::Stub> stub_;
+  std::unique_ptr<v1::LearnerService::StubInterface> stub_;
   std::unique_ptr<grpc::ClientContext> context_;
   std::unique_ptr<Stream> stream_;
   std::thread reader_;

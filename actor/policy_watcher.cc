@@ -28,12 +28,12 @@ void PolicyWatcher::Stop() {
 void PolicyWatcher::Run() {
   Backoff backoff(std::random_device{}(), &stopping_, config_.backoff);
   while (!stopping()) {
-    auto channel = MakeChannel(config_.channel);
-    if (!channel.ok()) {
-      spdlog::error("policy stream: {}", channel.status().ToString());
+    auto made = config_.stubs ? config_.stubs() : ChannelStubFactory(config_.channel)();
+    if (!made.ok()) {
+      spdlog::error("policy stream: {}", made.status().ToString());
       return;
     }
-    auto stub = v1::LearnerService::NewStub(*channel);
+    std::unique_ptr<v1::LearnerService::StubInterface> stub = std::move(*made);
     grpc::ClientContext context;
     PrepareContext(&context, config_.channel, absl::InfiniteDuration());
     v1::WatchPolicyRequest request;

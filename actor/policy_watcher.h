@@ -14,6 +14,7 @@
 #include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
 #include "actor/backoff.h"
+#include "actor/learner_stub.h"
 #include "common/grpc/grpc_util.h"
 #include "common/nets/policy.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
@@ -24,6 +25,7 @@ struct PolicyWatcherConfig {
   ChannelConfig channel;
   std::string actor_id;
   BackoffConfig backoff;
+  LearnerStubFactory stubs;  // empty: ChannelStubFactory(channel)
 };
 
 class PolicyWatcher {

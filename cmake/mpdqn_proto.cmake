@@ -10,14 +10,15 @@ function(mpdqn_proto_library target)
     file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}/proto" "${abs}")
     string(REGEX REPLACE "\\.proto$" "" stem "${rel}")
     set(gen "${out_dir}/${stem}.pb.cc" "${out_dir}/${stem}.pb.h"
-            "${out_dir}/${stem}.grpc.pb.cc" "${out_dir}/${stem}.grpc.pb.h")
+            "${out_dir}/${stem}.grpc.pb.cc" "${out_dir}/${stem}.grpc.pb.h"
+            "${out_dir}/${stem}_mock.grpc.pb.h")
     add_custom_command(
       OUTPUT ${gen}
       COMMAND ${CMAKE_COMMAND} -E make_directory "${out_dir}"
       COMMAND protobuf::protoc
         --proto_path=${PROJECT_SOURCE_DIR}/proto
         --cpp_out=${out_dir}
-        --grpc_out=${out_dir}
+        --grpc_out=generate_mock_code=true:${out_dir}
         --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
         "${abs}"
       DEPENDS "${abs}" protobuf::protoc gRPC::grpc_cpp_plugin

@@ -4,6 +4,6 @@ add_library(mpdqn_domains STATIC
   domain.cc registry.cc vector_env.cc
   platform/platform_env.cc platform/platform_domain.cc
   goal/goal_env.cc goal/goal_domain.cc
-  hfo/hfo_server.cc hfo/hfo_client.cc hfo/hfo_domain.cc)
+  hfo/hfo_simulator.cc hfo/hfo_client.cc hfo/hfo_domain.cc)
 add_library(mpdqn::domains ALIAS mpdqn_domains)
 target_link_libraries(mpdqn_domains PUBLIC mpdqn::common absl::span)

@@ -210,6 +210,7 @@ absl::StatusOr<std::unique_ptr<EpisodeJournal>> EpisodeJournal::Open(const std::
       return absl::InternalError(absl::StrCat("opening ", scan.last_file.string(), ": ", ErrnoText()));
     }
     journal->segment_size_ = scan.last_size;
+    journal->segment_path_ = scan.last_file.string();
   }
   return journal;
 }
@@ -231,6 +232,7 @@ absl::Status EpisodeJournal::StartSegment() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = fd;
   segment_size_ = 0;
+  segment_path_ = path;
   return absl::OkStatus();
 }
 
@@ -242,7 +244,7 @@ absl::Status EpisodeJournal::Recover() {
   if (::ftruncate(fd_, static_cast<off_t>(segment_size_)) != 0 || ::fdatasync(fd_) != 0 ||
       ::fstat(fd_, &st) != 0 || static_cast<uint64_t>(st.st_size) != segment_size_) {
     return absl::UnavailableError(absl::StrCat(
-        "the episode journal in '", dir_, "' failed earlier and cannot be repaired yet (",
+        "the episode journal file ", segment_path_, " failed earlier and cannot be repaired yet (",
         ErrnoText(), "): requests are refused until it can"));
   }
   spdlog::warn("journal {}: repaired after a failed append; accepting requests again", dir_);
@@ -271,14 +273,16 @@ absl::Status EpisodeJournal::Append(const v1::SubmitEpisodesRequest& request) {
     if (n <= 0) {
       // Nothing more is appended until Recover has cut the partial record off again.
       broken_ = true;
-      return absl::UnavailableError(absl::StrCat("writing the episode journal: ",
+      return absl::UnavailableError(absl::StrCat("writing the episode journal file ",
+                                                 segment_path_, ": ",
                                                  n < 0 ? ErrnoText() : "no progress"));
     }
     written += static_cast<size_t>(n);
   }
   if (fsync_ && ::fdatasync(fd_) != 0) {
     broken_ = true;
-    return absl::UnavailableError(absl::StrCat("syncing the episode journal: ", ErrnoText()));
+    return absl::UnavailableError(
+        absl::StrCat("syncing the episode journal file ", segment_path_, ": ", ErrnoText()));
   }
   segment_size_ += record.size();
   ++next_index_;

@@ -70,6 +70,7 @@ class EpisodeJournal {
   uint64_t next_index_ = 0;
   int fd_ = -1;
   uint64_t segment_size_ = 0;  // bytes of acknowledged records in the open file
+  std::string segment_path_;   // the open file (named in errors)
   bool broken_ = false;        // an append failed: Recover before the next one
 };
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "actor/collector.h"
-#include "actor/environment.h"
+#include "actor/local_environment.h"
 #include "actor/evaluation.h"
 #include "actor/exploration.h"
 #include "actor/policy_actor.h"

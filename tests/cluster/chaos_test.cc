@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -143,7 +144,9 @@ class ChaosCluster {
     if (!st.ok()) return FromGrpcStatus(st);
     return s;
   }
-  std::string checkpoints() const { return dir_ + "/checkpoints"; }
+  std::string checkpoints() const {
+    return checkpoint_root_.empty() ? dir_ + "/checkpoints" : checkpoint_root_;
+  }
   std::string journal() const { return checkpoints() + "/journal"; }
   std::string LearnerLog() const { return dir_ + "/learner.log"; }
 
@@ -179,6 +182,7 @@ class ChaosCluster {
   }
 
   std::string dir_;
+  std::string checkpoint_root_;  // empty: <dir_>/checkpoints
   ChildProcess learner_, eval_;
   ChildProcess envs_[2];
   ChildProcess actors_[3];
@@ -320,6 +324,94 @@ TEST(Chaos, NoAcknowledgedEpisodeIsLostOrCountedTwiceAndTrainingGoesOn) {
   EXPECT_GT(greedy, 0.3);
   c.learner_.Signal(SIGTERM);
   c.learner_.Wait(absl::Seconds(60));
+}
+
+// Every request in the actors' acknowledgement log is in the journal with its episodes; returns
+// how many episodes were acknowledged.
+int64_t CheckAcknowledgedAreJournalled(const std::string& ack_log, const JournalContents& j) {
+  std::ifstream acks(ack_log);
+  std::string actor;
+  uint64_t stream, sequence;
+  int64_t episodes, steps, acked = 0;
+  while (acks >> actor >> stream >> sequence >> episodes >> steps) {
+    acked += episodes;
+    auto it = j.episodes.find({actor, stream, sequence});
+    EXPECT_TRUE(it != j.episodes.end() && it->second == episodes)
+        << "acknowledged but not stored: " << actor << " " << stream << " " << sequence;
+  }
+  return acked;
+}
+
+// A full disk: the learner's checkpoint directory (journal included) on a 768 KiB tmpfs the
+// test mounts. The learner refuses requests while the journal cannot take them (counted,
+// logged naming the file), stores nothing meanwhile, takes them again once the disk has room,
+// and a SIGKILL then loses nothing acknowledged.
+TEST(DiskFaults, AFullDiskRefusesRequestsUntilThereIsRoomAndLosesNothingAcknowledged) {
+  if (geteuid() != 0) {
+    if (std::getenv("MPDQN_TESTS_MUST_RUN") != nullptr) FAIL() << "needs root to mount a tmpfs";
+    GTEST_SKIP() << "needs root (mounts a small tmpfs)";
+  }
+  ChaosCluster c;
+  const std::string disk = c.dir_ + "/disk";
+  std::filesystem::create_directories(disk);
+  ASSERT_EQ(std::system(("mount -t tmpfs -o size=768k mpdqn-disk-test " + disk).c_str()), 0);
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { std::system(("umount -l " + dir).c_str()); }
+  } unmount{disk};
+  c.checkpoint_root_ = disk + "/checkpoints";
+  ASSERT_TRUE(c.StartEnv(0) && c.StartEnv(1));
+  ASSERT_TRUE(c.StartLearner(false)) << ReadFileOrEmpty(c.LearnerLog());
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(c.StartActor(i));
+  auto refused = [&](const v1::LearnerStatusResponse& s) -> uint64_t {
+    for (const auto& e : s.errors()) {
+      if (e.kind() == "journal") return e.count();
+    }
+    return 0;
+  };
+  absl::StatusOr<v1::LearnerStatusResponse> s;
+  const absl::Time fill_by = absl::Now() + absl::Seconds(120);
+  while (absl::Now() < fill_by) {
+    s = c.Status();
+    if (s.ok() && refused(*s) > 0) break;
+    absl::SleepFor(absl::Milliseconds(200));
+  }
+  ASSERT_TRUE(s.ok() && refused(*s) > 0) << "the disk never filled\n" << ReadFileOrEmpty(c.LearnerLog());
+  const uint64_t full_at = s->episodes_received();
+  absl::SleepFor(absl::Seconds(3));
+  s = c.Status();
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->episodes_received(), full_at) << "nothing is stored while the journal is full";
+  EXPECT_GT(refused(*s), 1u) << "the actors keep resending";
+  const std::string log = ReadFileOrEmpty(c.LearnerLog());
+  EXPECT_NE(log.find("writing the episode journal file " + c.journal() + "/journal-"),
+            std::string::npos) << "the error names the file";
+  EXPECT_NE(log.find("No space left on device"), std::string::npos);
+
+  ASSERT_EQ(std::system(("mount -o remount,size=64m " + disk).c_str()), 0);
+  const absl::Time room_by = absl::Now() + absl::Seconds(90);
+  while (absl::Now() < room_by) {
+    s = c.Status();
+    if (s.ok() && s->episodes_received() > full_at + 200) break;
+    absl::SleepFor(absl::Milliseconds(200));
+  }
+  ASSERT_TRUE(s.ok());
+  EXPECT_GT(s->episodes_received(), full_at + 200) << "training goes on once there is room";
+  std::printf("disk: full at %llu episodes (%llu requests refused); %llu after room was made\n",
+              static_cast<unsigned long long>(full_at), static_cast<unsigned long long>(refused(*s)),
+              static_cast<unsigned long long>(s->episodes_received()));
+
+  for (int i = 0; i < 2; ++i) c.actors_[i].Signal(SIGTERM);
+  for (int i = 0; i < 2; ++i) ASSERT_NE(c.actors_[i].Wait(absl::Seconds(60)), -1);
+  c.learner_.Signal(SIGKILL);  // no final checkpoint: the journal must hold everything
+  ASSERT_NE(c.learner_.Wait(absl::Seconds(30)), -1);
+  const JournalContents j = ReadJournal(c.journal());
+  ASSERT_TRUE(j.status.ok()) << j.status;
+  int64_t duplicates = 0;
+  for (const auto& [key, times] : j.times) duplicates += times - 1;
+  EXPECT_EQ(duplicates, 0);
+  EXPECT_GT(CheckAcknowledgedAreJournalled(c.dir_ + "/acks.log", j), 200);
+  c.RestartLearnerAndCheckResume();
 }
 
 }  // namespace

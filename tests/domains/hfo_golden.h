@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "env_server/domains/hfo/hfo_server.h"
+#include "env_server/domains/hfo/hfo_simulator.h"
 #include "tests/testing/golden.h"
 
 namespace mpdqn::testing {
@@ -30,7 +30,7 @@ inline domains::hfo::ServerState ServerStateFromRecord(const Struct& gt) {
   s.collide_post = Num(agent, "collide_post") != 0;
   s.trial_start = s.time - 2;
   const double dx = s.ball_pos.x - s.player_pos.x, dy = s.ball_pos.y - s.player_pos.y;
-  s.held = dx * dx + dy * dy < std::pow(domains::hfo::Server::kKickableArea, 2);
+  s.held = dx * dx + dy * dy < std::pow(domains::hfo::Simulator::kKickableArea, 2);
   s.untouched = s.held ? 0 : 2;
   s.prev_ball = s.ball_pos;
   return s;

@@ -191,17 +191,17 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
     if (type == "episode_start") {
       const std::vector<double> obs = Nums(rec, "obs");
       if (!loaded) {
-        domain.server().set_state(ServerStateFromRecord(Obj(rec, "gt")));
+        domain.simulator().set_state(ServerStateFromRecord(Obj(rec, "gt")));
         domain.SyncWorld(obs.at(58) > 0, GameStatus::kInGame);
         loaded = true;
       }
-      CompareState(where + " start", Obj(rec, "gt"), domain.server().state(), &max, &errors);
+      CompareState(where + " start", Obj(rec, "gt"), domain.simulator().state(), &max, &errors);
       domain.Features(features);
       CompareFeatures(where + " start", obs, features, &max, &errors);
       episode_steps = 0;
     } else if (type == "step") {
       ASSERT_TRUE(loaded) << where;
-      EXPECT_EQ(static_cast<int>(Num(rec, "cycle_before")), domain.server().state().time)
+      EXPECT_EQ(static_cast<int>(Num(rec, "cycle_before")), domain.simulator().state().time)
           << where;
       const Struct& action = Obj(rec, "action");
       const std::vector<double> params = Nums(action, "params");
@@ -215,7 +215,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
         Placement p;
         p.ball = {Num(Obj(reset, "ball"), "x"), Num(Obj(reset, "ball"), "y")};
         p.player = {Num(Obj(reset, "agent"), "x"), Num(Obj(reset, "agent"), "y")};
-        domain.server().QueuePlacement(p);
+        domain.simulator().QueuePlacement(p);
       }
       const GameStatus status = domain.HfoStep(ActionOf(Str(action, "type")), p0, p1);
       std::string parse_error;
@@ -244,7 +244,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
         }
         last_terminal_cycle = domain.hidden_states()[0].time;
       }
-      CompareState(where, Obj(rec, "gt"), domain.server().state(), &max, &errors);
+      CompareState(where, Obj(rec, "gt"), domain.simulator().state(), &max, &errors);
       domain.Features(features);
       CompareFeatures(where, Nums(rec, "obs"), features, &max, &errors);
       ++episode_steps;
@@ -253,7 +253,7 @@ TEST_P(HfoParity, ReplaysEveryEpisodeToTheEnd) {
       ++episodes;
       EXPECT_EQ(episode_steps, static_cast<int>(Num(rec, "steps"))) << where;
       EXPECT_EQ(last_terminal_cycle, static_cast<int>(Num(rec, "terminal_cycle"))) << where;
-      EXPECT_EQ(domain.server().state().time, static_cast<int>(Num(rec, "resume_cycle")))
+      EXPECT_EQ(domain.simulator().state().time, static_cast<int>(Num(rec, "resume_cycle")))
           << where;
     }
     if (!errors.empty()) {

@@ -54,7 +54,7 @@ TEST(HfoRounding, MatchesThePrintfRoundTripExactly) {
 
 TEST(HfoPhysics, FullPowerDashFromRestFollowsTheSpecSequence) {
   NumpyRandomState rng;
-  Server server({.noise = false}, &rng, &rng);
+  Simulator server({.noise = false}, &rng, &rng);
   server.set_state(StillState());
   const double moves[] = {0.6, 0.84, 0.936, 0.9744, 0.98976};
   const double speeds[] = {0.24, 0.336, 0.3744, 0.38976, 0.395904};
@@ -72,9 +72,9 @@ TEST(HfoPhysics, FullPowerDashFromRestFollowsTheSpecSequence) {
 TEST(HfoPhysics, KickPowerFallsWithTheGapToTheBall) {
   NumpyRandomState rng;
   for (const double gap : {0.0, 0.5}) {
-    Server server({.noise = false}, &rng, &rng);
+    Simulator server({.noise = false}, &rng, &rng);
     ServerState s = StillState();
-    s.ball_pos = {s.player_pos.x + Server::kPlayerSize + Server::kBallSize + gap, s.player_pos.y};
+    s.ball_pos = {s.player_pos.x + Simulator::kPlayerSize + Simulator::kBallSize + gap, s.player_pos.y};
     server.set_state(s);
     server.Step({Command::kKick, 100.0, 0.0});
     // Observed velocity is after one decay (0.94); the kick's acceleration is 2.7·(1 − 0.25·d/0.7).
@@ -86,7 +86,7 @@ TEST(HfoPhysics, KickPowerFallsWithTheGapToTheBall) {
 
 TEST(HfoClient, TurnsAreCompensatedForSpeedAndCappedAtSixtyDegreesAtTopSpeed) {
   NumpyRandomState rng;
-  Server server({.noise = false}, &rng, &rng);
+  Simulator server({.noise = false}, &rng, &rng);
   ServerState s = StillState();
   s.player_vel = {0.4, 0.0};
   server.set_state(s);
@@ -112,7 +112,9 @@ TEST(HfoClient, KicksBeyondTheClientsKickableDistanceAreNotSent) {
     const Command c = TranslateAction(ObserveWorld(s), HfoAction::kKick, 60.0f, 0.0f, &ok);
     EXPECT_EQ(ok, dist <= 1.03) << dist;
     EXPECT_EQ(c.kind, dist <= 1.03 ? Command::kKick : Command::kTurn) << dist;
-    if (!ok) EXPECT_EQ(c.a, 0.0);  // (turn 0)
+    if (!ok) {
+      EXPECT_EQ(c.a, 0.0);  // (turn 0)
+    }
   }
 }
 
@@ -142,9 +144,9 @@ TEST(HfoReferee, UntouchedBallEndsTheTrialAtPlacementPlus102) {
   o.gym_reset = false;
   HfoDomain domain(o);
   Placement p{{5.0, 0.0}, {-0.1, 20.0}};
-  domain.server().QueuePlacement(p);
-  domain.server().Restart();
-  const int placed = domain.server().state().time;
+  domain.simulator().QueuePlacement(p);
+  domain.simulator().Restart();
+  const int placed = domain.simulator().state().time;
   int actions = 0;
   GameStatus st = GameStatus::kInGame;
   while (st == GameStatus::kInGame) {
@@ -158,7 +160,7 @@ TEST(HfoReferee, UntouchedBallEndsTheTrialAtPlacementPlus102) {
 
 TEST(HfoReferee, OutOfBoundsIsDeclaredOneCycleLateAndGoalsOnTheLine) {
   NumpyRandomState rng;
-  Server server({.noise = false}, &rng, &rng);
+  Simulator server({.noise = false}, &rng, &rng);
   ServerState s = StillState();
   s.ball_pos = {1.0, 33.5};
   s.prev_ball = s.ball_pos;
@@ -225,7 +227,7 @@ TEST(HfoReward, ShapedRewardTermsByHand) {
 TEST(HfoNoise, MotionNoiseIsUniformInRadiusAndAngle) {
   NumpyRandomState rng;
   rng.SeedGym(11);
-  Server server({.noise = true}, &rng, &rng);
+  Simulator server({.noise = true}, &rng, &rng);
   const int n = 40000;
   double sum_r = 0, sum_r2 = 0, sum_cos = 0, sum_sin = 0, max_r = 0;
   for (int i = 0; i < n; ++i) {
@@ -255,7 +257,7 @@ TEST(HfoNoise, MotionNoiseIsUniformInRadiusAndAngle) {
 TEST(HfoNoise, TurnFactorIsOnePlusUniformTenPercent) {
   NumpyRandomState rng;
   rng.SeedGym(12);
-  Server server({.noise = true}, &rng, &rng);
+  Simulator server({.noise = true}, &rng, &rng);
   const int n = 40000;
   double sum = 0, sum2 = 0, lo = 2, hi = 0;
   for (int i = 0; i < n; ++i) {
@@ -279,7 +281,7 @@ TEST(HfoNoise, TurnFactorIsOnePlusUniformTenPercent) {
 TEST(HfoNoise, KickNoiseStaysWithinItsMaxRandAndFillsIt) {
   NumpyRandomState rng;
   rng.SeedGym(13);
-  Server server({.noise = true}, &rng, &rng);
+  Simulator server({.noise = true}, &rng, &rng);
   // Ball at rest touching the player's front: θ = 0, d = 0, |v_ball| = 0 → pos_rate 0.5,
   // speed_rate 0.5, max_rand = 0.1 · (K / 100) · 1.
   const int n = 20000;
@@ -305,7 +307,7 @@ TEST(HfoNoise, KickNoiseStaysWithinItsMaxRandAndFillsIt) {
 TEST(HfoPlacement, BallAndOffsetsFollowTheRefereesFormula) {
   NumpyRandomState physics, placement;
   placement.SeedGym(14);
-  Server server({.noise = true}, &physics, &placement);
+  Simulator server({.noise = true}, &physics, &placement);
   const int n = 20000;
   double sum_x = 0, sum_y = 0;
   int clipped_x = 0;
@@ -348,7 +350,7 @@ TEST(HfoNoise, RealServerDeviationsFromNoiseFreePhysicsStayWithinTheNoiseBounds)
   const std::vector<testing::Struct> records = testing::ReadJsonLines(path);
   ASSERT_GT(records.size(), 100u) << path;
   NumpyRandomState rng;
-  Server server({.noise = false}, &rng, &rng);
+  Simulator server({.noise = false}, &rng, &rng);
   const testing::Struct* prev = nullptr;
   int checked = 0, commands_matched = 0;
   double max_ball_use = 0, max_player_use = 0;
@@ -429,7 +431,7 @@ TEST(HfoDomainProtocol, GymResetBurnsTheFirstTrialAndTerminalObservationsComeFro
   domain.Seed(3);
   double obs[kNumFeatures];
   domain.Reset(obs);
-  const ServerState& s = domain.server().state();
+  const ServerState& s = domain.simulator().state();
   // One whole trial of no-ops, three hidden cycles, one reset no-op: R + 3 of the second trial.
   EXPECT_GT(s.trial_start, 0);
   EXPECT_EQ(s.time, s.trial_start + 3);
@@ -448,7 +450,7 @@ TEST(HfoDomainProtocol, GymResetBurnsTheFirstTrialAndTerminalObservationsComeFro
     EXPECT_EQ(out.substeps, 4);
     EXPECT_EQ(obs[58], -1.0);
     // The terminal observation is already the next trial's, two cycles after its placement.
-    EXPECT_EQ(domain.server().state().time, domain.server().state().trial_start + 2);
+    EXPECT_EQ(domain.simulator().state().time, domain.simulator().state().trial_start + 2);
   }
 }
 
@@ -460,7 +462,7 @@ TEST(HfoDomainProtocol, CleanOptionsReturnTheTrueTerminalStateAndResetAtOnce) {
   EXPECT_EQ(domain.spec().max_episode_steps, 501);
   double obs[kNumFeatures];
   domain.Reset(obs);
-  EXPECT_EQ(domain.server().state().time, 0);  // no burnt trial
+  EXPECT_EQ(domain.simulator().state().time, 0);  // no burnt trial
   const float dash_back[5] = {1.0f, 1.0f, 0, 0, 0};  // full power at 180°: away from the goal
   StepOutcome out;
   int steps = 0;
@@ -470,11 +472,11 @@ TEST(HfoDomainProtocol, CleanOptionsReturnTheTrueTerminalStateAndResetAtOnce) {
   } while (!out.done() && steps < 1000);
   ASSERT_TRUE(out.done());
   EXPECT_EQ(out.substeps, 1);
-  EXPECT_GE(domain.server().state().over_time, 0);  // still the ended trial
-  const int end = domain.server().state().time;
+  EXPECT_GE(domain.simulator().state().over_time, 0);  // still the ended trial
+  const int end = domain.simulator().state().time;
   domain.Reset(obs);
-  EXPECT_EQ(domain.server().state().trial_start, end);
-  EXPECT_EQ(domain.server().state().time, end);
+  EXPECT_EQ(domain.simulator().state().trial_start, end);
+  EXPECT_EQ(domain.simulator().state().time, end);
 }
 
 TEST(HfoDomainProtocol, RejectsUnknownFeatureVariants) {

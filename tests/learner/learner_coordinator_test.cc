@@ -25,7 +25,6 @@ namespace {
 using ::mpdqn::testing::IsOk;
 using ::mpdqn::testing::StatusIs;
 using ::testing::HasSubstr;
-using ::testing::Not;
 
 EpisodeLimits PlatformLimits() {
   EpisodeLimits l;

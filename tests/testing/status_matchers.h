@@ -51,7 +51,9 @@ MATCHER_P(StatusIs, code, std::string("has code ") + absl::StatusCodeToString(co
 // Asserts that `rexpr` (a StatusOr) is OK and assigns its value to `lhs`.
 #define ASSERT_OK_AND_ASSIGN(lhs, rexpr) \
   ASSERT_OK_AND_ASSIGN_IMPL(MPDQN_TESTING_CONCAT(statusor_, __LINE__), lhs, rexpr)
+// NOLINTBEGIN(bugprone-macro-parentheses): `lhs` is a declaration, `statusor` a name.
 #define ASSERT_OK_AND_ASSIGN_IMPL(statusor, lhs, rexpr)                 \
   auto statusor = (rexpr);                                              \
   ASSERT_THAT(statusor, ::mpdqn::testing::IsOk());                      \
   lhs = std::move(statusor).value()
+// NOLINTEND(bugprone-macro-parentheses)

@@ -26,7 +26,7 @@
 #include "common/status.h"
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
-#include "actor/environment.h"
+#include "actor/local_environment.h"
 #include "learner/agents/agent.h"
 #include "tools/train/trainer.h"
 

@@ -3,7 +3,8 @@
 # learner/ never depends on actor/.
 add_library(mpdqn_single_process STATIC trainer.cc qpamdp_trainer.cc)
 add_library(mpdqn::single_process ALIAS mpdqn_single_process)
-target_link_libraries(mpdqn_single_process PUBLIC mpdqn::training mpdqn::actor mpdqn::qpamdp)
+target_link_libraries(mpdqn_single_process PUBLIC mpdqn::training mpdqn::actor mpdqn::local_environment
+                      mpdqn::qpamdp)
 
 add_executable(mpdqn-train train_main.cc)
 target_link_libraries(mpdqn-train PRIVATE mpdqn::single_process absl::flags absl::flags_parse)

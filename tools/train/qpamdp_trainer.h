@@ -10,7 +10,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "actor/environment.h"
+#include "actor/local_environment.h"
 #include "actor/evaluation_tally.h"
 #include "common/options.h"
 #include "learner/qpamdp/qpamdp_agent.h"

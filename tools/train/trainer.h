@@ -8,7 +8,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "actor/environment.h"
+#include "actor/local_environment.h"
 #include "actor/evaluation.h"
 #include "actor/exploration.h"
 #include "common/options.h"

@@ -98,7 +98,7 @@ WorldModel ObserveWorld(const ServerState& s) {
   w.collide_post = s.collide_post;
   const double dx = w.ball_pos.x - w.pos.x, dy = w.ball_pos.y - w.pos.y;
   const double dist = std::sqrt(dx * dx + dy * dy);
-  const double area = Server::kKickableArea;
+  const double area = Simulator::kKickableArea;
   const bool ball_off_pitch = std::fabs(w.ball_pos.x) > 52.5 || std::fabs(w.ball_pos.y) > 34.0;
   w.kickable = dist <= area - 0.055 || (ball_off_pitch && dist < area - 0.001);
   return w;
@@ -119,12 +119,12 @@ Command TranslateAction(const WorldModel& w, HfoAction action, float p0, float p
       const double required = back ? power * -2.0 : power;
       if (w.stamina < required) power = back ? w.stamina * -0.5 : w.stamina;
       const double rate = DashDirRate(dir);
-      const double dash_rate = Server::kDashPowerRate * w.effort;
+      const double dash_rate = Simulator::kDashPowerRate * w.effort;
       double accel_mag = std::fabs(power * rate * dash_rate);
       const double accel_angle = NormalizeAngleDeg(w.body_deg + (back ? dir + 180.0 : dir));
       const double th = accel_angle * kDeg2Rad;
       const double mx = w.vel.x + accel_mag * std::cos(th), my = w.vel.y + accel_mag * std::sin(th);
-      const double max2 = Server::kPlayerSpeedMax * Server::kPlayerSpeedMax;
+      const double max2 = Simulator::kPlayerSpeedMax * Simulator::kPlayerSpeedMax;
       if (mx * mx + my * my > max2 + 0.0001) {
         // The velocity in the acceleration's frame; dash just up to the top speed.
         const double cos_th = std::cos(-th), sin_th = std::sin(-th);
@@ -144,7 +144,7 @@ Command TranslateAction(const WorldModel& w, HfoAction action, float p0, float p
     case HfoAction::kTurn: {
       const double speed = std::sqrt(w.vel.x * w.vel.x + w.vel.y * w.vel.y);
       double moment = NormalizeAngleDeg(p0);
-      moment *= (1.0 + (speed * Server::kInertiaMoment));
+      moment *= (1.0 + (speed * Simulator::kInertiaMoment));
       moment = std::min(std::max(moment, -180.0), 180.0);
       c.a = RoundTo6Digits(Round3(moment));
       *success = true;

@@ -5,7 +5,7 @@
 // kickable rule, 0.001 rounding), the 59 low-level features and gym-soccer's shaped reward.
 #pragma once
 
-#include "env_server/domains/hfo/hfo_server.h"
+#include "env_server/domains/hfo/hfo_simulator.h"
 
 namespace mpdqn::domains::hfo {
 

@@ -100,7 +100,7 @@ absl::StatusOr<HfoOptions> HfoOptions::FromMap(const OptionMap& options, OptionM
 HfoDomain::HfoDomain(const HfoOptions& options, OptionMap resolved)
     : options_(options),
       spec_(MakeSpec(options, std::move(resolved))),
-      server_(options.server, &physics_rng_, &placement_rng_) {
+      simulator_(options.server, &physics_rng_, &placement_rng_) {
   Seed(0);
 }
 
@@ -108,13 +108,13 @@ void HfoDomain::Seed(uint64_t seed) {
   physics_rng_.SeedGym(seed);
   placement_rng_.SeedByArray({static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
                               0x48464fu /* "HFO" */});
-  server_.Start();
+  simulator_.Start();
   SyncWorld(false, GameStatus::kInGame);
   episode_running_ = false;
 }
 
 void HfoDomain::SyncWorld(bool last_action_success, GameStatus status) {
-  world_ = ObserveWorld(server_.state());
+  world_ = ObserveWorld(simulator_.state());
   last_success_ = last_action_success;
   status_ = status;
 }
@@ -126,18 +126,18 @@ void HfoDomain::Features(float* features) const {
 GameStatus HfoDomain::HfoStep(HfoAction action, float p0, float p1) {
   bool success = false;
   last_command_ = TranslateAction(world_, action, p0, p1, &success);
-  const GameStatus status = server_.Step(last_command_);
+  const GameStatus status = simulator_.Step(last_command_);
   cycles_ = 1;
   if (status != GameStatus::kInGame && options_.hidden_end_cycles) {
-    hidden_[0] = server_.state();
+    hidden_[0] = simulator_.state();
     for (int i = 1; i < 4; ++i) {
-      server_.Step(Command());  // (turn 0)
-      if (i < 3) hidden_[i] = server_.state();
+      simulator_.Step(Command());  // (turn 0)
+      if (i < 3) hidden_[i] = simulator_.state();
     }
     cycles_ = 4;
     success = false;  // the last command sent was a no-op
   }
-  world_ = ObserveWorld(server_.state());
+  world_ = ObserveWorld(simulator_.state());
   last_success_ = success;
   return status;
 }
@@ -146,8 +146,8 @@ void HfoDomain::Reset(double* observation) {
   if (options_.gym_reset) {
     while (status_ == GameStatus::kInGame) status_ = HfoStep(HfoAction::kNoop, 0, 0);
     while (status_ != GameStatus::kInGame) status_ = HfoStep(HfoAction::kNoop, 0, 0);
-  } else if (episode_running_ || server_.state().over_time >= 0) {
-    server_.Restart();
+  } else if (episode_running_ || simulator_.state().over_time >= 0) {
+    simulator_.Restart();
     SyncWorld(false, GameStatus::kInGame);
   }
   reward_.Reset();
@@ -203,7 +203,7 @@ StepOutcome HfoDomain::Step(int action, const float* params, double* observation
     case GameStatus::kInGame:
       break;
   }
-  out.reward = reward_.Step(f, server_.state().held, out.goal_scored, out.terminal,
+  out.reward = reward_.Step(f, simulator_.state().held, out.goal_scored, out.terminal,
                             !options_.terminal_reward_deltas);
   if (out.terminal) episode_running_ = false;
   return out;

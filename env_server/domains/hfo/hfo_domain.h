@@ -1,5 +1,5 @@
 // HfoDomain: the 1v0 Half Field Offense task (gym-soccer SoccerScoreGoal-v0 as the MP-DQN
-// scripts run it) behind the Domain interface: the embedded server (hfo_server.h), the agent
+// scripts run it) behind the Domain interface: the embedded simulator (hfo_simulator.h), the agent
 // side (hfo_client.h), HFO's end-of-episode protocol, gym's reset() and the MP-DQN [-1, 1]
 // action scaling. Every reference artefact of spec §9.4 is on by default and switchable.
 #pragma once
@@ -9,7 +9,7 @@
 #include "absl/status/statusor.h"
 #include "env_server/domains/domain.h"
 #include "env_server/domains/hfo/hfo_client.h"
-#include "env_server/domains/hfo/hfo_server.h"
+#include "env_server/domains/hfo/hfo_simulator.h"
 
 namespace mpdqn::domains::hfo {
 
@@ -44,7 +44,7 @@ class HfoDomain final : public Domain {
   // after the action (the hidden cycles, if on, have run when it returns).
   GameStatus HfoStep(HfoAction action, float p0, float p1);
   // Test hooks.
-  Server& server() { return server_; }
+  Simulator& simulator() { return simulator_; }
   // Re-reads the world model after the test has set the server state.
   void SyncWorld(bool last_action_success, GameStatus status);
   const WorldModel& world() const { return world_; }
@@ -58,7 +58,7 @@ class HfoDomain final : public Domain {
   HfoOptions options_;
   DomainSpec spec_;
   NumpyRandomState physics_rng_, placement_rng_;
-  Server server_;
+  Simulator simulator_;
   WorldModel world_;
   ScoreGoalReward reward_;
   GameStatus status_ = GameStatus::kInGame;  // gym's self.status

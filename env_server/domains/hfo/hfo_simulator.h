@@ -1,4 +1,4 @@
-// The server half of the 1v0 Half Field Offense task: rcssserver's physics for one player and
+// The simulator of the 1v0 Half Field Offense task (the server half of HFO): rcssserver's physics for one player and
 // the ball (commands, object update, goal posts, collisions, stamina, noise) and the HFO
 // referee (placements, goal / out-of-bounds / time-outs, the one-cycle-late reset), exactly as
 // docs/spec/hfo.md §1–§3 specifies. One Step() is one server cycle. Pure C++.
@@ -65,10 +65,10 @@ struct Placement {
   Vector2D ball, player;
 };
 
-class Server {
+class Simulator {
  public:
   // Physics noise and placements draw from two generators (spec §2.7); neither is owned.
-  Server(const SimulatorConfig& config, RandomSource* physics, RandomSource* placement);
+  Simulator(const SimulatorConfig& config, RandomSource* physics, RandomSource* placement);
 
   const SimulatorConfig& config() const { return config_; }
   // Time 0 with a fresh placement (the trial the first gym reset burns, spec §3.4).
@@ -83,7 +83,7 @@ class Server {
   // Tests: the next resets use these placements instead of drawing (body angle still carried).
   void QueuePlacement(const Placement& p) { queued_.push_back(p); }
 
-  // Server constants used by the client side too (spec §2.1).
+  // Simulator constants used by the client side too (spec §2.1).
   static constexpr double kBallSize = 0.085, kPlayerSize = 0.3, kKickableMargin = 0.7;
   static constexpr double kKickableArea = kPlayerSize + kKickableMargin + kBallSize;  // 1.085
   static constexpr double kStaminaMax = 8000.0, kDashPowerRate = 0.006;

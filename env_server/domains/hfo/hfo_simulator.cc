@@ -1,4 +1,4 @@
-#include "env_server/domains/hfo/hfo_server.h"
+#include "env_server/domains/hfo/hfo_simulator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -166,7 +166,7 @@ double NormalizeAngleDeg(double a) {
   return a;
 }
 
-Server::Server(const SimulatorConfig& config, RandomSource* physics, RandomSource* placement)
+Simulator::Simulator(const SimulatorConfig& config, RandomSource* physics, RandomSource* placement)
     : config_(config),
       player_rand_(config.noise ? 0.1 : 0.0),
       ball_rand_(config.noise ? 0.05 : 0.0),
@@ -174,18 +174,18 @@ Server::Server(const SimulatorConfig& config, RandomSource* physics, RandomSourc
       physics_(physics),
       placement_(placement) {}
 
-double Server::Draw(RandomSource* rng, double lo, double hi) {
+double Simulator::Draw(RandomSource* rng, double lo, double hi) {
   if (std::fabs(hi - lo) < kEps) return (lo + hi) * 0.5;
   return rng->Uniform(lo, hi);
 }
 
-void Server::Start() {
+void Simulator::Start() {
   s_ = ServerState();
   player_acc_ = ball_acc_ = Vector2D();
   Reset();
 }
 
-void Server::Dash(double power, double dir) {
+void Simulator::Dash(double power, double dir) {
   power = Clamp(power, -100.0, 100.0);
   dir = Clamp(dir, -180.0, 180.0);
   dir = kDashAngleStep * std::rint(dir / kDashAngleStep);
@@ -199,13 +199,13 @@ void Server::Dash(double power, double dir) {
   player_acc_ = Add(player_acc_, Polar(eff, NormalizeAngleRad(s_.body + dir * kDeg2Rad)));
 }
 
-void Server::Turn(double moment) {
+void Simulator::Turn(double moment) {
   const double m = Clamp(moment, -180.0, 180.0) * kDeg2Rad;
   body_pending_ = NormalizeAngleRad(s_.body + (1.0 + Draw(physics_, -player_rand_, player_rand_)) *
                                                   m / (1.0 + kInertiaMoment * Norm(s_.player_vel)));
 }
 
-void Server::Kick(double power, double dir) {
+void Simulator::Kick(double power, double dir) {
   power = Clamp(power, -100.0, 100.0);
   dir = Clamp(dir, -180.0, 180.0) * kDeg2Rad;
   if (Dist2(s_.player_pos, s_.ball_pos) > std::pow(kKickableArea, 2)) return;  // kick fault
@@ -223,7 +223,7 @@ void Server::Kick(double power, double dir) {
   ball_acc_ = Add(ball_acc_, accel);
 }
 
-void Server::Move(Vector2D* pos, Vector2D* vel, Vector2D* acc, double size, double decay, double rand,
+void Simulator::Move(Vector2D* pos, Vector2D* vel, Vector2D* acc, double size, double decay, double rand,
                   double accel_max, double speed_max, bool is_player) {
   if (acc->x != 0.0 || acc->y != 0.0) {
     const double a = Norm(*acc);
@@ -283,7 +283,7 @@ void Server::Move(Vector2D* pos, Vector2D* vel, Vector2D* acc, double size, doub
   *acc = Vector2D();
 }
 
-void Server::Collisions() {
+void Simulator::Collisions() {
   const double min_dist = kBallSize + kPlayerSize;
   for (int pass = 0; pass < 10; ++pass) {
     if (Dist2(s_.ball_pos, s_.player_pos) >= std::pow(min_dist, 2)) break;
@@ -318,7 +318,7 @@ void Server::Collisions() {
   }
 }
 
-void Server::Reset() {
+void Simulator::Reset() {
   Placement p;
   const bool queued = !queued_.empty();
   if (queued) {
@@ -360,7 +360,7 @@ void Server::Reset() {
   s_.status = GameStatus::kInGame;
 }
 
-void Server::Referee() {
+void Simulator::Referee() {
   if (s_.over_time >= 0) {
     if (s_.time - s_.over_time >= 1) Reset();  // one cycle after the end
     return;
@@ -405,7 +405,7 @@ void Server::Referee() {
   s_.prev_ball = s_.ball_pos;
 }
 
-void Server::UpdateStamina() {
+void Simulator::UpdateStamina() {
   if (s_.stamina <= kRecoverDecThr * kStaminaMax) {
     if (s_.recovery > kRecoverMin) s_.recovery -= kRecoverDec;
     if (s_.recovery < kRecoverMin) s_.recovery = kRecoverMin;
@@ -425,7 +425,7 @@ void Server::UpdateStamina() {
   s_.capacity = std::max(0.0, s_.capacity - inc);
 }
 
-GameStatus Server::Step(const Command& command) {
+GameStatus Simulator::Step(const Command& command) {
   s_.collide_ball = s_.collide_post = false;
   body_pending_ = s_.body;
   switch (command.kind) {
