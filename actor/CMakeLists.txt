@@ -1,7 +1,8 @@
 # mpdqn::actor — exploration, the policy actor, greedy evaluation, remote batched environments, and the actor process's runtime (backoff, PolicyWatcher, EpisodeSink,
 # RunActor, the status service). Never links the replay memory or the agents' update code.
 add_library(mpdqn_actor STATIC exploration.cc environment.cc remote_environment.cc policy_actor.cc
-            evaluation.cc evaluation_tally.cc collector.cc episode_quota.cc backoff.cc episode_sink.cc policy_watcher.cc actor_runtime.cc)
+            evaluation.cc evaluation_tally.cc collector.cc episode_quota.cc backoff.cc episode_sink.cc episode_pieces.cc policy_watcher.cc
+            actor_runtime.cc)
 add_library(mpdqn::actor ALIAS mpdqn_actor)
 target_link_libraries(mpdqn_actor PUBLIC mpdqn::nets mpdqn::env_client
                       PRIVATE mpdqn::wire mpdqn::policy_wire)

@@ -7,12 +7,12 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_format.h"
 #include "actor/collector.h"
+#include "actor/episode_pieces.h"
 #include "actor/episode_sink.h"
 #include "actor/policy_actor.h"
 #include "actor/policy_watcher.h"
 #include "actor/remote_environment.h"
 #include "common/status.h"
-#include "common/wire/episode_wire.h"
 #include "common/wire/policy_wire.h"
 #include "spdlog/spdlog.h"
 #include "common/seeds.h"
@@ -62,9 +62,152 @@ std::string ActorSummary::ToJson(const std::string& actor_id) const {
       figures.mean_steps_to_goal, figures.steps_to_goal_per_episode);
 }
 
+namespace {
+
+EpisodeSinkConfig SinkConfigFor(const ActorConfig& config) {
+  EpisodeSinkConfig c;
+  c.channel = config.learner;
+  c.actor_id = config.actor_id;
+  c.evaluation = config.evaluation;
+  c.window = config.submit_window;
+  c.ack_timeout = config.ack_timeout;
+  c.backoff = config.backoff;
+  c.ack_log = config.ack_log;
+  return c;
+}
+
+// An actor's episode loop over its sessions (a StepObserver of each session's Collector): the
+// policy it acts with, refreshed from the watcher before each step; the finished episodes and
+// pieces it hands to the sink, one request per vector step; the figures it keeps.
+class ActorLoop final : public StepObserver {
+ public:
+  ActorLoop(const ActorConfig& config, const std::atomic<bool>& stop, PolicyWatcher* watcher,
+            EpisodeSink* sink, const nets::NetworkConfig& networks, ActorFigures* figures,
+            ActorSummary* summary, Backoff* backoff)
+      : config_(config), stop_(stop), watcher_(watcher), sink_(sink), policy_(networks),
+        figures_(figures), summary_(summary), backoff_(backoff),
+        pieces_(config.num_envs, config.evaluation ? 0 : config.piece_steps, sink) {
+    ApplyNewest();
+  }
+
+  // Opens a session on `server` and plays it until the quota, a stop or a failure; false (the
+  // caller backs off) when it could not be opened or failed.
+  bool PlayOn(const ChannelConfig& server) {
+    v1::OpenSessionRequest open = OpenRequestFor(config_.domain, config_.domain_options,
+                                                 config_.num_envs,
+                                                 seeds::ActorSession(config_.seed, summary_->sessions));
+    const int64_t session = summary_->sessions++;
+    auto env = RemoteEnvironment::Open(server, open, config_.env_connect_timeout);
+    absl::Status s = env.ok() ? PolicyActor::CheckCompatible(policy_, (*env)->opened())
+                              : env.status();
+    if (!s.ok()) {
+      spdlog::warn("env server {}: {}; retrying", server.target, s.ToString());
+      return false;
+    }
+    spdlog::info("{}: session with {} envs on {} ({})", config_.actor_id, config_.num_envs,
+                 server.target, (*env)->spec().id());
+    {
+      absl::MutexLock lock(&figures_->mu);
+      figures_->status.set_sessions_opened(summary_->sessions);
+      figures_->status.set_env_server(server.target);
+    }
+    PolicyActor acting(policy_, (*env)->opened(), config_.exploration,
+                       seeds::ActorExploration(config_.seed, session));
+    Collector collector(&acting, env->get());
+    acting_ = &acting;
+    collector_ = &collector;
+    pieces_.AbandonOpen();  // fresh keys for the session's first episodes
+    // An evaluation with a fixed number of episodes takes each environment's first ones
+    // (short episodes are not over-counted); training takes the first to end.
+    const int64_t left = config_.max_episodes - summary_->episodes;
+    EpisodeQuota quota = config_.max_episodes == 0 ? EpisodeQuota::Unlimited()
+                         : config_.evaluation ? EpisodeQuota::PerEnvironment(config_.num_envs, left)
+                                              : EpisodeQuota::Total(left);
+    s = collector.Run(&quota, this, &stop_);
+    pieces_.AbandonOpen();
+    acting_ = nullptr;
+    collector_ = nullptr;
+    if (s.ok()) return true;
+    summary_->dropped += config_.num_envs;
+    Publish();
+    spdlog::warn("env server {}: {}; {} episodes in flight dropped ({} so far)", server.target,
+                 s.ToString(), config_.num_envs, summary_->dropped);
+    return false;
+  }
+
+  double BeforeAct() override {
+    ApplyNewest();
+    collector_->set_policy_version(applied_version_);
+    return config_.evaluation ? -1.0 : epsilon_;
+  }
+
+  bool AfterStep(const std::vector<FinishedEpisode>& finished) override {
+    backoff_->Reset();  // the session works: the next failure starts the backoff afresh
+    for (const FinishedEpisode& f : finished) {
+      if (!pieces_.Finish(f)) continue;
+      ++summary_->episodes;
+      tally_.Add(f.summary);
+      figures_->steps.Add(f.episode.length());
+      Publish();
+      {
+        absl::MutexLock lock(&figures_->mu);
+        figures_->recent.Add(f.summary.episode_return, f.summary.goal, f.summary.length);
+      }
+      if (config_.evaluation && summary_->episodes % config_.eval_round == 0) {
+        if (!sink_->Send()) return false;
+        const absl::Time until = absl::Now() + config_.eval_pause;
+        while (!stop_ && absl::Now() < until) absl::SleepFor(absl::Milliseconds(100));
+      }
+    }
+    pieces_.AddPieces(*acting_, applied_version_);
+    return sink_->Send();  // what this vector step produced travels in one request
+  }
+
+  void Publish() {
+    absl::MutexLock lock(&figures_->mu);
+    const auto [accepted_episodes, accepted_steps] = sink_->accepted();
+    figures_->status.set_episodes_submitted(accepted_episodes);
+    figures_->status.set_steps_submitted(accepted_steps);
+    figures_->status.set_episodes_rejected(sink_->rejected());
+    figures_->status.set_episodes_dropped(summary_->dropped);
+    figures_->status.set_policy_version(applied_version_);
+    figures_->status.set_epsilon(config_.evaluation ? 0.0 : epsilon_);
+  }
+  EvaluationResult Tally() const { return tally_.Result(); }
+
+ private:
+  void ApplyNewest() {
+    const uint64_t before = applied_version_;
+    if (absl::Status s = watcher_->ApplyNewest(policy_, &applied_version_, &epsilon_); !s.ok()) {
+      spdlog::error("cannot apply policy {} (keeping version {}): {}", applied_version_, before,
+                    s.ToString());
+    }
+  }
+
+  const ActorConfig& config_;
+  const std::atomic<bool>& stop_;
+  PolicyWatcher* const watcher_;
+  EpisodeSink* const sink_;
+  nets::PolicyNetworks policy_;
+  ActorFigures* const figures_;
+  ActorSummary* const summary_;
+  Backoff* const backoff_;
+  EpisodePieces pieces_;
+  EvaluationTally tally_;  // the episodes this actor finished, in mpdqn-train's figures
+  uint64_t applied_version_ = ~uint64_t{0};
+  double epsilon_ = 1.0;
+  PolicyActor* acting_ = nullptr;  // the session being played
+  Collector* collector_ = nullptr;
+};
+
+}  // namespace
+
 absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atomic<bool>& stop,
                                       ActorFigures* figures) {
   RETURN_IF_ERROR(config.Validate());
+  if (!config.ack_log.empty() && !std::ofstream(config.ack_log, std::ios::app)) {
+    return absl::InvalidArgumentError(absl::StrCat("cannot write the ack log '", config.ack_log, "'"));
+  }
   ActorFigures own_figures;
   if (!figures) figures = &own_figures;
   {
@@ -74,172 +217,20 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     figures->status.set_num_envs(config.num_envs);
   }
   PolicyWatcher watcher({config.learner, config.actor_id, config.backoff}, &stop);
-  EpisodeSinkConfig sink_config;
-  sink_config.channel = config.learner;
-  sink_config.actor_id = config.actor_id;
-  sink_config.evaluation = config.evaluation;
-  sink_config.window = config.submit_window;
-  sink_config.ack_timeout = config.ack_timeout;
-  sink_config.backoff = config.backoff;
-  sink_config.ack_log = config.ack_log;
-  if (!config.ack_log.empty() && !std::ofstream(config.ack_log, std::ios::app)) {
-    return absl::InvalidArgumentError(absl::StrCat("cannot write the ack log '", config.ack_log, "'"));
-  }
-  EpisodeSink sink(sink_config, &stop);
+  EpisodeSink sink(SinkConfigFor(config), &stop);
   ActorSummary summary;
-
-  // Wait for the first policy.
   while (!stop && !watcher.WaitForWeights(absl::Seconds(5))) {
     spdlog::info("waiting for a policy from {}", config.learner.target);
   }
   if (stop) return summary;
   ASSIGN_OR_RETURN(nets::NetworkConfig networks, ArchitectureFromProto(watcher.architecture()));
-  nets::PolicyNetworks policy(networks);
-  uint64_t applied_version = ~uint64_t{0};
-  double epsilon = 1.0;
-  auto apply_newest = [&] {
-    const uint64_t before = applied_version;
-    if (absl::Status s = watcher.ApplyNewest(policy, &applied_version, &epsilon); !s.ok()) {
-      spdlog::error("cannot apply policy {} (keeping version {}): {}", applied_version, before,
-                    s.ToString());
-    }
-  };
-  apply_newest();
-
-  const int num_envs = config.num_envs;
-  const int64_t max_episodes = config.max_episodes;
-  const int piece_steps = config.evaluation ? 0 : config.piece_steps;
-  // Partial episodes: per environment, the key of its episode in progress and the transitions
-  // of it already sent (keys are unique within this process's stream).
-  std::vector<uint64_t> episode_key(num_envs, 0);
-  std::vector<int64_t> sent_steps(num_envs, 0);
-  uint64_t last_key = 0;
-  auto abandon_open = [&] {  // the episodes in progress get no further piece
-    for (int i = 0; i < num_envs; ++i) {
-      if (sent_steps[i] > 0) sink.Abandon(episode_key[i]);
-      sent_steps[i] = 0;
-      episode_key[i] = ++last_key;
-    }
-  };
-  EvaluationTally tally;  // the episodes this actor finished, in mpdqn-train's figures
   Backoff backoff(config.seed, &stop, config.backoff);
-  auto publish = [&] {
-    absl::MutexLock lock(&figures->mu);
-    const auto [accepted_episodes, accepted_steps] = sink.accepted();
-    figures->status.set_episodes_submitted(accepted_episodes);
-    figures->status.set_steps_submitted(accepted_steps);
-    figures->status.set_episodes_rejected(sink.rejected());
-    figures->status.set_episodes_dropped(summary.dropped);
-    figures->status.set_policy_version(applied_version);
-    figures->status.set_epsilon(config.evaluation ? 0.0 : epsilon);
-  };
-  while (!stop && (max_episodes == 0 || summary.episodes < max_episodes)) {
-    const ChannelConfig& server = config.env_servers[summary.sessions % config.env_servers.size()];
-    v1::OpenSessionRequest open;
-    open.set_domain(config.domain);
-    open.set_num_envs(num_envs);
-    open.set_seed(seeds::ActorSession(config.seed, summary.sessions));
-    for (const auto& [k, v] : config.domain_options) (*open.mutable_options())[k] = v;
-    ++summary.sessions;
-    auto env = RemoteEnvironment::Open(server, open, config.env_connect_timeout);
-    if (!env.ok()) {
-      spdlog::warn("env server {}: {}; retrying", server.target, env.status().ToString());
-      backoff.Wait();
-      continue;
-    }
-    spdlog::info("{}: session with {} envs on {} ({})", config.actor_id, num_envs, server.target,
-                 (*env)->spec().id());
-    {
-      absl::MutexLock lock(&figures->mu);
-      figures->status.set_sessions_opened(summary.sessions);
-      figures->status.set_env_server(server.target);
-    }
-    if (absl::Status s = PolicyActor::CheckCompatible(policy, (*env)->opened()); !s.ok()) {
-      spdlog::error("env server {}: {}; retrying", server.target, s.ToString());
-      backoff.Wait();
-      continue;
-    }
-    // summary.sessions already counts this session: session n = sessions - 1.
-    PolicyActor acting(policy, (*env)->opened(), config.exploration,
-                       seeds::ActorExploration(config.seed, summary.sessions - 1));
-    Collector collector(&acting, env->get());
-    abandon_open();  // fresh keys for the session's first episodes
-    // An evaluation with a fixed number of episodes takes each environment's first ones
-    // (short episodes are not over-counted); training takes the first to end.
-    const int64_t left = max_episodes - summary.episodes;
-    EpisodeQuota quota = max_episodes == 0 ? EpisodeQuota::Unlimited()
-                         : config.evaluation ? EpisodeQuota::PerEnvironment(num_envs, left)
-                                             : EpisodeQuota::Total(left);
-    v1::StepRequest request;
-    std::vector<FinishedEpisode> finished;
-    v1::EpisodeData data;
-    bool session_failed = false;
-    while (!stop && !quota.done()) {
-      apply_newest();
-      collector.set_policy_version(applied_version);
-      acting.Act(config.evaluation ? -1.0 : epsilon, &request);
-      if (absl::Status s = collector.Step(request, &quota, &finished); !s.ok()) {
-        summary.dropped += num_envs;
-        publish();
-        spdlog::warn("env server {}: {}; {} episodes in flight dropped ({} so far)",
-                     server.target, s.ToString(), num_envs, summary.dropped);
-        session_failed = true;
-        break;
-      }
-      backoff.Reset();  // the session works: the next failure starts the backoff afresh
-      bool send_failed = false;
-      for (const FinishedEpisode& f : finished) {
-        const int i = f.env;
-        const int64_t first = sent_steps[i];
-        const uint64_t key = episode_key[i];
-        episode_key[i] = ++last_key;
-        sent_steps[i] = 0;
-        if (!f.counted) {  // past the budget
-          if (first > 0) sink.Abandon(key);
-          continue;
-        }
-        data.Clear();
-        if (piece_steps > 0) {
-          EpisodePieceToProto(f.episode, first, f.episode.length(), key, /*ends=*/true, &data);
-        } else {
-          EpisodeToProto(f.episode, &data);
-        }
-        data.set_goal_scored(f.summary.goal);
-        data.set_policy_version(f.policy_version);
-        sink.Add(data, f.episode.length() - first);
-        ++summary.episodes;
-        tally.Add(f.summary);
-        figures->steps.Add(f.episode.length());
-        publish();
-        {
-          absl::MutexLock lock(&figures->mu);
-          figures->recent.Add(f.summary.episode_return, f.summary.goal, f.summary.length);
-        }
-        if (config.evaluation && summary.episodes % config.eval_round == 0) {
-          if (!sink.Send()) {
-            send_failed = true;
-            break;
-          }
-          const absl::Time until = absl::Now() + config.eval_pause;
-          while (!stop && absl::Now() < until) absl::SleepFor(absl::Milliseconds(100));
-        }
-      }
-      // The pieces of the episodes still in progress.
-      for (int i = 0; piece_steps > 0 && i < num_envs; ++i) {
-        const Episode& e = acting.episode_in_progress(i);
-        if (e.length() - sent_steps[i] < piece_steps) continue;
-        data.Clear();
-        EpisodePieceToProto(e, sent_steps[i], e.length(), episode_key[i], /*ends=*/false, &data);
-        data.set_policy_version(applied_version);
-        sink.Add(data, e.length() - sent_steps[i]);
-        sent_steps[i] = e.length();
-      }
-      // What this vector step produced travels in one request.
-      if (send_failed || !sink.Send()) break;
-    }
-    abandon_open();
+  ActorLoop loop(config, stop, &watcher, &sink, networks, figures, &summary, &backoff);
+  while (!stop && (config.max_episodes == 0 || summary.episodes < config.max_episodes)) {
     // A session that fails (at once or later) is reopened after the backoff, never in a loop.
-    if (session_failed) backoff.Wait();
+    if (!loop.PlayOn(config.env_servers[summary.sessions % config.env_servers.size()])) {
+      backoff.Wait();
+    }
   }
   sink.Send();  // anything built before a stop or a broken session
   // Wait for the acknowledgements of what is written (briefly after a stop).
@@ -247,11 +238,11 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     spdlog::warn("{}: {} episodes were written but not acknowledged by the learner",
                  config.actor_id, sink.unacknowledged());
   }
-  publish();
+  loop.Publish();
   std::tie(summary.accepted_episodes, summary.accepted_steps) = sink.accepted();
   summary.unacknowledged = sink.unacknowledged();
   summary.rejected = sink.rejected();
-  summary.figures = tally.Result();
+  summary.figures = loop.Tally();
   spdlog::info("{}: {} episodes ({} steps) accepted by the learner, {} in-flight episodes "
                "dropped, {} rejected, {} sessions", config.actor_id, summary.accepted_episodes,
                summary.accepted_steps, summary.dropped, summary.rejected, summary.sessions);

@@ -17,4 +17,16 @@ absl::Status Collector::Step(const v1::StepRequest& request, EpisodeQuota* quota
   return absl::OkStatus();
 }
 
+absl::Status Collector::Run(EpisodeQuota* quota, StepObserver* observer,
+                            const std::atomic<bool>* stop) {
+  v1::StepRequest request;
+  std::vector<FinishedEpisode> finished;
+  while (!(stop && stop->load()) && !quota->done()) {
+    actor_->Act(observer->BeforeAct(), &request);
+    RETURN_IF_ERROR(Step(request, quota, &finished));
+    if (!observer->AfterStep(finished)) break;
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace mpdqn::actor

@@ -1,11 +1,13 @@
-// Collector: the one episode loop's step — step a batched environment with the actions chosen,
-// observe the results through the PolicyActor, and mark which finished episodes count under an
-// EpisodeQuota. mpdqn-train (the Trainer), greedy evaluation and mpdqn-actor (RunActor) all
-// step through it; choosing the actions (PolicyActor::Act, with their ε) and what to do with
-// the episodes stay with the caller, because the three differ there (the trainer chooses the
-// next actions before its updates, as the reference does).
+// Collector: the one episode loop — act (PolicyActor::Act), step a batched environment, observe
+// the results through the PolicyActor, and mark which finished episodes count under an
+// EpisodeQuota. Run drives that loop and calls a StepObserver before each act (its ε, a fresh
+// policy) and after each step (what to do with the episodes): mpdqn-actor (RunActor) and greedy
+// evaluation are observers. The single-process Trainer and Q-PAMDP call Step themselves: the
+// reference they reproduce chooses the next actions between a step and its updates, an order
+// Run does not offer.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -15,6 +17,17 @@
 #include "actor/policy_actor.h"
 
 namespace mpdqn::actor {
+
+// The caller's part of Collector::Run.
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  // Before each vector step: the ε to act with (< 0: greedy). May swap in fresh weights.
+  virtual double BeforeAct() = 0;
+  // After each vector step, with the episodes that ended (the counted ones marked): false ends
+  // the run.
+  virtual bool AfterStep(const std::vector<FinishedEpisode>& finished) = 0;
+};
 
 class Collector {
  public:
@@ -26,6 +39,10 @@ class Collector {
   // set from `quota`. A failed step or a malformed response is returned as is.
   absl::Status Step(const v1::StepRequest& request, EpisodeQuota* quota,
                     std::vector<FinishedEpisode>* finished);
+  // Acts, steps and reports to `observer` until `quota` is done, the observer ends the run, or
+  // `stop` (may be null) is set; a failed step is returned as is.
+  absl::Status Run(EpisodeQuota* quota, StepObserver* observer,
+                   const std::atomic<bool>* stop = nullptr);
   int64_t steps() const { return steps_; }  // environment steps so far
   // The policy version the next steps act with; stamped on every episode that ends.
   void set_policy_version(uint64_t version) { policy_version_ = version; }

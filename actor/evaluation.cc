@@ -15,17 +15,18 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
   PolicyActor actor(std::move(policy), env->opened(), ExplorationConfig(), /*seed=*/0);
   Collector collector(&actor, env);
   EpisodeQuota quota = EpisodeQuota::PerEnvironment(actor.num_envs(), episodes);
-  EvaluationTally tally;
-  v1::StepRequest request;
-  std::vector<FinishedEpisode> finished;
-  while (!quota.done()) {
-    actor.Act(/*epsilon=*/-1.0, &request);
-    RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
-    for (const FinishedEpisode& f : finished) {
-      if (f.counted) tally.Add(f.summary);
+  struct Greedy : StepObserver {
+    double BeforeAct() override { return -1.0; }
+    bool AfterStep(const std::vector<FinishedEpisode>& finished) override {
+      for (const FinishedEpisode& f : finished) {
+        if (f.counted) tally.Add(f.summary);
+      }
+      return true;
     }
-  }
-  EvaluationResult r = tally.Result();
+    EvaluationTally tally;
+  } greedy;
+  RETURN_IF_ERROR(collector.Run(&quota, &greedy));
+  EvaluationResult r = greedy.tally.Result();
   r.seconds = absl::ToDoubleSeconds(absl::Now() - start);
   return r;
 }

@@ -1,8 +1,11 @@
 // MetricsServer: a process's Prometheus pull endpoint (GET /metrics in the text exposition
 // format, written by prometheus-cpp's TextSerializer). It is served by a small HTTP responder
 // of its own (one thread; 8 KiB requests, 2 s timeouts, Connection: close) rather than
-// prometheus-cpp's civetweb Exposer, which does not start inside processes that link Debian's
-// LibTorch (mg_start2 fails after binding).
+// prometheus-cpp's civetweb Exposer, which cannot create its threads in processes that load
+// Debian's LibTorch: Debian's civetweb gives its threads a fixed 100 KiB stack, and glibc puts
+// the static TLS of every loaded library (LibTorch's dependencies: about 106 KB) inside each
+// thread's stack, so pthread_create fails with EINVAL (docs/cluster.md#metrics-prometheus;
+// tools/diagnostics/civetweb_stack.sh reproduces it).
 // What it serves is written at each scrape by the role's callback, from the same figures its
 // GetStatus reports (so the two agree), plus LatencyHistograms. Loopback by default; the
 // endpoint has no authentication, so a non-loopback --metrics_address is the operator's choice

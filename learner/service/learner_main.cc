@@ -100,20 +100,12 @@ absl::StatusOr<v1::DomainSpec> FetchSpec(const ChannelConfig& channel, const std
   }
 }
 
-absl::Status Run() {
-  OptionMap options;
+// The learner's config from the preset (--config, --set), the domain's spec (from the env
+// server) and the flags.
+absl::StatusOr<learner::LearnerConfig> ConfigFromFlags(const ChannelConfig& env_channel) {
   if (absl::GetFlag(FLAGS_config).empty()) return absl::InvalidArgumentError("--config is required");
-  ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+  ASSIGN_OR_RETURN(OptionMap options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
   RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
-  ServerConfig server;
-  server.address = absl::GetFlag(FLAGS_address);
-  server.port = absl::GetFlag(FLAGS_port);
-  server.insecure = absl::GetFlag(FLAGS_insecure);
-  server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
-  RETURN_IF_ERROR(ServerSecurityFromFlags(&server));
-  ASSIGN_OR_RETURN(ChannelConfig env_channel, ChannelFromFlags(absl::GetFlag(FLAGS_env_server)));
-  ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
-
   // The networks are sized from the domain's spec, which an env server gives.
   std::string domain;
   OptionMap domain_options;
@@ -127,7 +119,6 @@ absl::Status Run() {
   ASSIGN_OR_RETURN(learner::Preset trainer, learner::PresetFrom(options, spec));
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
   torch::manual_seed(trainer.seed);
-
   learner::LearnerConfig config;
   config.core = trainer.core;
   config.epsilon = trainer.exploration.epsilon;
@@ -141,19 +132,77 @@ absl::Status Run() {
   config.journal_fsync = absl::GetFlag(FLAGS_journal_fsync);
   config.per_step = trainer.per_step;
   RETURN_IF_ERROR(config.Validate());
-  learner::Learner learner(config, device);
-  if (absl::GetFlag(FLAGS_resume) || absl::GetFlag(FLAGS_resume_if_any)) {
-    if (config.checkpoint_dir.empty()) return absl::InvalidArgumentError("--resume needs --checkpoint_dir");
-    absl::Status resumed = learner.Resume();
-    if (absl::IsNotFound(resumed) && !absl::GetFlag(FLAGS_resume)) {
-      spdlog::info("no checkpoint in {} yet: starting fresh", config.checkpoint_dir);
-      RETURN_IF_ERROR(learner.StartFresh());
-    } else {
-      RETURN_IF_ERROR(resumed);
-    }
-  } else {
-    RETURN_IF_ERROR(learner.StartFresh());
+  return config;
+}
+
+// --resume (the newest checkpoint and the journal), --resume_if_any (that, or fresh), or fresh.
+absl::Status Open(learner::Learner& learner, const std::string& checkpoint_dir) {
+  if (!absl::GetFlag(FLAGS_resume) && !absl::GetFlag(FLAGS_resume_if_any)) {
+    return learner.StartFresh();
   }
+  if (checkpoint_dir.empty()) return absl::InvalidArgumentError("--resume needs --checkpoint_dir");
+  absl::Status resumed = learner.Resume();
+  if (absl::IsNotFound(resumed) && !absl::GetFlag(FLAGS_resume)) {
+    spdlog::info("no checkpoint in {} yet: starting fresh", checkpoint_dir);
+    return learner.StartFresh();
+  }
+  return resumed;
+}
+
+// Until `done`: a status line every 10 s and, with --metrics, a JSON record every
+// --metrics_every_s.
+void ReportStatus(learner::Learner& learner, double every_s, const std::atomic<bool>& done) {
+  std::ofstream out;
+  if (!absl::GetFlag(FLAGS_metrics).empty()) out.open(absl::GetFlag(FLAGS_metrics), std::ios::app);
+  absl::Time next_log = absl::Now() + absl::Seconds(10);
+  absl::Time next_record = absl::Now() + absl::Seconds(every_s);
+  while (!done) {
+    while (!done && absl::Now() < std::min(next_log, next_record)) {
+      absl::SleepFor(absl::Milliseconds(100));
+    }
+    if (done) break;
+    v1::LearnerStatusResponse s;
+    learner.FillStatus(&s);
+    const bool log = absl::Now() >= next_log, record = absl::Now() >= next_record;
+    if (log) next_log += absl::Seconds(10);
+    if (record) next_record += absl::Seconds(every_s);
+    if (log) {
+      spdlog::info("updates {} ({:.0f}/s), episodes {} ({:.1f}/s), steps {}, replay {}, "
+                   "return(100) {:.4f}, eval return {:.4f} P(goal) {:.3f}, eps {:.3f}, actors {}",
+                   s.updates(), s.updates_per_second(), s.episodes_received(),
+                   s.episodes_per_second(), s.steps_received(), s.replay_size(),
+                   s.recent_return(), s.eval_return(), s.eval_p_goal(), s.epsilon(),
+                   s.actors_size());
+    }
+    if (record && out.is_open()) {
+      out << absl::StrFormat(
+                 "{\"kind\":\"learner_status\",\"uptime_s\":%.1f,\"updates\":%d,\"episodes\":%d,"
+                 "\"steps\":%d,\"recent_return\":%.6f,\"recent_p_goal\":%.4f,\"eval_return\":%.6f,"
+                 "\"eval_p_goal\":%.4f,\"eval_episodes\":%d,\"updates_per_s\":%.1f,"
+                 "\"steps_per_s\":%.1f}",
+                 s.uptime_s(), s.updates(), s.episodes_received(), s.steps_received(),
+                 s.recent_return(), s.recent_p_goal(), s.eval_return(), s.eval_p_goal(),
+                 s.eval_episodes(), s.updates_per_second(), s.steps_per_second())
+          << "\n"
+          << std::flush;
+    }
+  }
+}
+
+absl::Status Run() {
+  ServerConfig server;
+  server.address = absl::GetFlag(FLAGS_address);
+  server.port = absl::GetFlag(FLAGS_port);
+  server.insecure = absl::GetFlag(FLAGS_insecure);
+  server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  RETURN_IF_ERROR(ServerSecurityFromFlags(&server));
+  const double metrics_every_s = absl::GetFlag(FLAGS_metrics_every_s);
+  if (!(metrics_every_s >= 0.1)) return absl::InvalidArgumentError("--metrics_every_s must be >= 0.1");
+  ASSIGN_OR_RETURN(ChannelConfig env_channel, ChannelFromFlags(absl::GetFlag(FLAGS_env_server)));
+  ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
+  ASSIGN_OR_RETURN(learner::LearnerConfig config, ConfigFromFlags(env_channel));
+  learner::Learner learner(config, device);
+  RETURN_IF_ERROR(Open(learner, config.checkpoint_dir));
 
   learner::LearnerServiceImpl service(&learner, server.auth_token);
   ASSIGN_OR_RETURN(StartedServer started, StartServer(server, {&service}));
@@ -167,48 +216,12 @@ absl::Status Run() {
     learner::WriteLearnerMetrics(status, learner.stats().submit_latency.Take(), w);
   }));
   WritePortFile(absl::GetFlag(FLAGS_port_file), started.port);
-
-  const double metrics_every_s = absl::GetFlag(FLAGS_metrics_every_s);
-  if (!(metrics_every_s >= 0.1)) return absl::InvalidArgumentError("--metrics_every_s must be >= 0.1");
   std::atomic<bool> done{false};
-  std::thread metrics([&] {
-    std::ofstream out;
-    if (!absl::GetFlag(FLAGS_metrics).empty()) out.open(absl::GetFlag(FLAGS_metrics), std::ios::app);
-    absl::Time next_log = absl::Now() + absl::Seconds(10);
-    absl::Time next_record = absl::Now() + absl::Seconds(metrics_every_s);
-    while (!done) {
-      while (!done && absl::Now() < std::min(next_log, next_record)) {
-        absl::SleepFor(absl::Milliseconds(100));
-      }
-      if (done) break;
-      v1::LearnerStatusResponse s;
-      learner.FillStatus(&s);
-      const bool log = absl::Now() >= next_log, record = absl::Now() >= next_record;
-      if (log) next_log += absl::Seconds(10);
-      if (record) next_record += absl::Seconds(metrics_every_s);
-      if (log) spdlog::info("updates {} ({:.0f}/s), episodes {} ({:.1f}/s), steps {}, replay {}, return(100) {:.4f}, "
-                   "eval return {:.4f} P(goal) {:.3f}, eps {:.3f}, actors {}",
-                   s.updates(), s.updates_per_second(), s.episodes_received(),
-                   s.episodes_per_second(), s.steps_received(), s.replay_size(), s.recent_return(),
-                   s.eval_return(), s.eval_p_goal(), s.epsilon(), s.actors_size());
-      if (record && out.is_open()) {
-        out << absl::StrFormat(
-                   "{\"kind\":\"learner_status\",\"uptime_s\":%.1f,\"updates\":%d,\"episodes\":%d,"
-                   "\"steps\":%d,\"recent_return\":%.6f,\"recent_p_goal\":%.4f,\"eval_return\":%.6f,"
-                   "\"eval_p_goal\":%.4f,\"eval_episodes\":%d,\"updates_per_s\":%.1f,"
-                   "\"steps_per_s\":%.1f}",
-                   s.uptime_s(), s.updates(), s.episodes_received(), s.steps_received(),
-                   s.recent_return(), s.recent_p_goal(), s.eval_return(), s.eval_p_goal(),
-                   s.eval_episodes(), s.updates_per_second(), s.steps_per_second())
-            << "\n"
-            << std::flush;
-      }
-    }
-  });
+  std::thread reporter([&] { ReportStatus(learner, metrics_every_s, done); });
   const int sig = WaitForTerminationSignal();
   spdlog::info("signal {}: stopping", sig);
   done = true;
-  metrics.join();
+  reporter.join();
   service.BeginShutdown();
   learner.Stop();
   if (!config.checkpoint_dir.empty()) {
