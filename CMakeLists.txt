@@ -18,7 +18,7 @@ option(MPDQN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MPDQN_FUZZ "Build the libFuzzer targets only (clang, ASan + UBSan)" OFF)
 # With MPDQN_FUZZ: also the learner's submission target (LibTorch code built with clang, ASan
 # and UBSan, linked against the uninstrumented system LibTorch).
-option(MPDQN_FUZZ_LEARNER "With MPDQN_FUZZ, also build fuzz_learner_submit (needs LibTorch)" ON)
+option(MPDQN_FUZZ_LEARNER "With MPDQN_FUZZ, also build fuzz_learner_submit and fuzz_actor_decoders (need LibTorch)" ON)
 # The sanitizer lane: the torch-free code (common/, env_server/) and its unit, parity and
 # service tests with ASan + UBSan (tools/sanitize.sh configures and runs it).
 option(MPDQN_ASAN_LANE "Build the torch-free code and its tests with ASan + UBSan" OFF)
@@ -88,6 +88,7 @@ add_subdirectory(common)
 add_subdirectory(env_server)
 if(MPDQN_FUZZ)
   if(MPDQN_FUZZ_LEARNER)
+    add_subdirectory(actor)  # fuzz_actor_decoders
     add_subdirectory(learner)
   else()
     add_subdirectory(learner/storage)  # torch-free

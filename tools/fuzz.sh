@@ -12,7 +12,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=${1:-60}
 (($#)) && shift
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_env_session fuzz_episode_validation fuzz_learner_submit fuzz_config fuzz_domain_steps fuzz_hfo_rounding fuzz_learner_storage)
+((${#targets[@]})) || targets=(fuzz_env_session fuzz_episode_validation fuzz_learner_submit fuzz_config fuzz_domain_steps fuzz_hfo_rounding fuzz_learner_storage fuzz_actor_decoders)
 
 if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libfuzzer-14-dev 2>/dev/null | grep -q "install ok installed"; then
   if [[ $(id -u) -eq 0 ]]; then

@@ -14,6 +14,7 @@ mpdqn_fuzzer(fuzz_hfo_rounding mpdqn::domains)
 mpdqn_fuzzer(fuzz_learner_storage mpdqn::learner_storage)
 if(MPDQN_FUZZ_LEARNER)
   mpdqn_fuzzer(fuzz_learner_submit mpdqn::learner_service)
+  mpdqn_fuzzer(fuzz_actor_decoders mpdqn::actor mpdqn::policy_wire)
 endif()
 
 # Writes the seed corpora (corpus/<target>/) from valid requests, presets and domain defaults.

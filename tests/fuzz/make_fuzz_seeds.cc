@@ -1,4 +1,5 @@
-// Writes the fuzzers' seed corpora: valid session scripts and submissions, the shipped
+// Writes the fuzzers' seed corpora: valid session scripts and submissions, an actor's answers
+// from servers, the shipped
 // presets with overrides, valid action streams for every domain, typical HFO values.
 //   make_fuzz_seeds <repo>/tests/fuzz/corpus <repo>/deploy/configs
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include "common/episode.h"
 #include "common/wire/episode_wire.h"
+#include "env_server/env_session.h"
 #include "mpdqn/v1/env_service.pb.h"
 #include "mpdqn/v1/learner_service.pb.h"
 
@@ -101,6 +103,51 @@ std::string Floats(const std::vector<float>& v) {
 
 }  // namespace
 
+// fuzz_actor_decoders: <selector byte> + a serialized message, as the actor receives them.
+std::string Tagged(char selector, const google::protobuf::Message& m) {
+  return std::string(1, selector) + m.SerializeAsString();
+}
+
+void ActorDecoderSeeds(const fs::path& dir) {
+  mpdqn::v1::PolicyUpdate update;  // the architecture of the first message, and a tensor
+  update.set_version(50);
+  update.set_epsilon(0.5);
+  mpdqn::v1::NetworkArchitecture* a = update.mutable_architecture();
+  a->set_algorithm("mpdqn");
+  a->set_state_size(9);
+  for (int k = 0; k < 3; ++k) a->add_param_sizes(1);
+  a->add_q_hidden(16);
+  a->add_actor_hidden(16);
+  a->set_q_activation("relu");
+  a->set_actor_activation("relu");
+  mpdqn::v1::Tensor* t = update.add_tensors();
+  t->set_name("0.trunk.layers.0.weight");
+  t->add_shape(16);
+  t->add_shape(9);
+  for (int i = 0; i < 144; ++i) t->add_data(0.01f * static_cast<float>(i % 7));
+  Write(dir, "policy_update", Tagged(0, update));
+  // An env server's answers to a 2-environment Platform session (its own session logic).
+  mpdqn::EnvServerStats stats;
+  mpdqn::EnvSession session(mpdqn::EnvSessionLimits{1 << 20}, &stats, /*session_id=*/1);
+  mpdqn::v1::SessionRequest request;
+  mpdqn::v1::SessionResponse response;
+  request.mutable_open()->set_domain("platform");
+  request.mutable_open()->set_num_envs(2);
+  request.mutable_open()->set_seed(3);
+  session.Handle(request, &response);
+  Write(dir, "open_session", Tagged(2, response.open()));
+  for (int step = 0; step < 30; ++step) {
+    request.Clear();
+    response.Clear();
+    for (int e = 0; e < 2; ++e) {
+      request.mutable_step()->add_actions((step + e) % 3);
+      for (int j = 0; j < 3; ++j) request.mutable_step()->add_params(0.3f);
+    }
+    session.Handle(request, &response);
+    if (step % 6 == 0) Write(dir, "step_" + std::to_string(step), Tagged(1, response.step()));
+  }
+}
+
 int main(int argc, char** argv) {
   if (argc != 3) {
     std::fprintf(stderr, "usage: make_fuzz_seeds <corpus dir> <deploy/configs dir>\n");
@@ -155,6 +202,7 @@ int main(int argc, char** argv) {
     }
     Write(steps, "regression_hfo_overflowing_direction", bytes);
   }
+  ActorDecoderSeeds(corpus / "fuzz_actor_decoders");
   const fs::path rounding = corpus / "fuzz_hfo_rounding";
   std::string doubles;
   for (double v : {45.12345, -36.5, 0.001, 1e-16, 123456.5, 99999.95, -0.0, 52.5, 3.0e14, 7.77e-7}) {
