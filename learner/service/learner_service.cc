@@ -21,7 +21,7 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
   while (!shutting_down_ && stream->Read(&request)) {
     response.Clear();
     response.set_sequence(request.sequence());
-    const std::string actor = request.actor_id().empty() ? context->peer() : request.actor_id();
+    const std::string actor = EpisodeIntake::ActorIdOf(request);
     const absl::Time start = absl::Now();
     absl::Status s = learner_->Submit(actor, request, absl::Seconds(30));
     learner_->stats().submit_latency.Observe(absl::ToDoubleSeconds(absl::Now() - start));

@@ -37,8 +37,8 @@ class LearnerServiceImpl final : public v1::LearnerService::Service {
   Learner* learner_;
   const std::string auth_token_;
   std::atomic<bool> shutting_down_{false};
-  // Checkpoint calls write at most one checkpoint a second (each stalls the updates while the
-  // weights are saved; a client calling in a loop must not stop training).
+  // Checkpoint calls write at most one checkpoint a second (each copies the weights under the
+  // update lock and writes a file; a client calling in a loop must not slow training).
   static constexpr absl::Duration kCheckpointInterval = absl::Seconds(1);
   absl::Mutex checkpoint_mu_;
   absl::Time last_checkpoint_ ABSL_GUARDED_BY(checkpoint_mu_) = absl::InfinitePast();

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <cstdlib>
@@ -24,6 +25,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -112,6 +114,7 @@ class ChaosCluster {
         // Every journal file is kept, so that the whole run can be audited at the end.
         "--keep_checkpoints=100000", "--publish_every=20"};
     if (resume) argv.push_back("--resume_if_any");  // as a restarted pod or requeued job
+    for (const std::string& a : extra_learner_args_) argv.push_back(a);
     if (!learner_.Start(argv, LearnerLog())) return false;
     learner_port_ = WaitForPortFile(port_file, absl::Seconds(60));
     if (learner_port_ == 0) return false;
@@ -183,6 +186,7 @@ class ChaosCluster {
 
   std::string dir_;
   std::string checkpoint_root_;  // empty: <dir_>/checkpoints
+  std::vector<std::string> extra_learner_args_;  // after the others (a later flag wins)
   ChildProcess learner_, eval_;
   ChildProcess envs_[2];
   ChildProcess actors_[3];
@@ -412,6 +416,105 @@ TEST(DiskFaults, AFullDiskRefusesRequestsUntilThereIsRoomAndLosesNothingAcknowle
   EXPECT_EQ(duplicates, 0);
   EXPECT_GT(CheckAcknowledgedAreJournalled(c.dir_ + "/acks.log", j), 200);
   c.RestartLearnerAndCheckResume();
+}
+
+// Damage at random offsets: a learner that stored and acknowledged episodes (checkpoints every
+// 200 updates, its journal) is SIGKILLed. Then, seeded (MPDQN_CHAOS_SEED), one byte of one of
+// its files — a journal segment, a checkpoint's weights or its metadata — is changed at a random
+// offset in a copy of the directory, and a learner resumed from the copy (--resume). It must
+// either come back counting every acknowledged episode, or stop (non-zero exit) with an error
+// naming the damaged file: never start with fewer episodes than were acknowledged.
+TEST(DiskFaults, DamageAtRandomOffsetsRestoresEverythingOrNamesTheFile) {
+  namespace fs = std::filesystem;
+  ChaosCluster c;
+  c.extra_learner_args_ = {"--checkpoint_every=200"};
+  ASSERT_TRUE(c.StartEnv(0) && c.StartEnv(1));
+  ASSERT_TRUE(c.StartLearner(false)) << ReadFileOrEmpty(c.LearnerLog());
+  ASSERT_TRUE(c.StartActor(0, 1500));
+  ASSERT_NE(c.actors_[0].Wait(absl::Seconds(180)), -1);
+  auto s = c.Status();
+  ASSERT_TRUE(s.ok()) << s.status();
+  const uint64_t acknowledged = s->episodes_received();
+  ASSERT_GE(acknowledged, 1500u);
+  c.learner_.Signal(SIGKILL);
+  ASSERT_NE(c.learner_.Wait(absl::Seconds(30)), -1);
+  // The files a resume reads first: the journal, the newest checkpoint and its metadata.
+  std::vector<fs::path> journal_files;
+  fs::path newest;
+  for (const auto& e : fs::recursive_directory_iterator(c.checkpoints())) {
+    if (!e.is_regular_file() || fs::file_size(e.path()) == 0) continue;
+    const std::string name = e.path().filename().string();
+    if (absl::StartsWith(name, "journal-")) journal_files.push_back(e.path());
+    if (absl::EndsWith(name, ".pt") &&
+        (newest.empty() || fs::last_write_time(e.path()) > fs::last_write_time(newest))) {
+      newest = e.path();
+    }
+  }
+  ASSERT_FALSE(journal_files.empty());
+  ASSERT_FALSE(newest.empty()) << "no checkpoint was written";
+  const std::vector<std::vector<fs::path>> kinds = {
+      journal_files, {newest}, {fs::path(newest.string() + ".meta")}};
+  std::mt19937 rng(static_cast<uint32_t>(EnvInt("MPDQN_CHAOS_SEED", 1)));
+  const std::string original = c.checkpoints();
+  int restored = 0, refused = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const std::vector<fs::path>& files = kinds[static_cast<size_t>(trial) % kinds.size()];
+    const fs::path& victim = files[std::uniform_int_distribution<size_t>(0, files.size() - 1)(rng)];
+    const uintmax_t size = fs::file_size(victim);
+    const uintmax_t offset = std::uniform_int_distribution<uintmax_t>(0, size - 1)(rng);
+    const int mask = std::uniform_int_distribution<int>(1, 255)(rng);
+    const std::string copy = absl::StrCat(c.dir_, "/damaged-", trial);
+    fs::copy(original, copy, fs::copy_options::recursive);
+    const fs::path damaged = fs::path(copy) / fs::relative(victim, original);
+    {
+      std::fstream f(damaged, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekg(static_cast<std::streamoff>(offset));
+      const int byte = f.get();
+      f.seekp(static_cast<std::streamoff>(offset));
+      f.put(static_cast<char>(byte ^ mask));
+    }
+    c.checkpoint_root_ = copy;
+    const std::string what = absl::StrCat(damaged.string(), " byte ", offset, " ^ ", mask);
+    const size_t log_at = ReadFileOrEmpty(c.LearnerLog()).size();
+    // Started: it must count everything. Stopped: it must say which file.
+    ChildProcess& l = c.learner_;
+    const std::string port_file = c.dir_ + "/learner.port";
+    std::remove(port_file.c_str());
+    ASSERT_TRUE(l.Start({MPDQN_LEARNER_BIN, "--config=" + kConfig, "--set=" + kSet, "--port=0",
+                         absl::StrCat("--env_server=127.0.0.1:", c.env_ports_[0]),
+                         "--port_file=" + port_file, "--checkpoint_dir=" + copy, "--resume"},
+                        c.LearnerLog()));
+    int status = -1;
+    int port = 0;
+    const absl::Time until = absl::Now() + absl::Seconds(60);
+    while (absl::Now() < until && port == 0 && (status = l.Wait(absl::Milliseconds(100))) == -1) {
+      port = WaitForPortFile(port_file, absl::Milliseconds(1));
+    }
+    const std::string log = ReadFileOrEmpty(c.LearnerLog()).substr(log_at);
+    if (port > 0) {
+      auto stub = v1::LearnerService::NewStub(
+          MakeChannel(ChannelConfig{absl::StrCat("127.0.0.1:", port)}).value());
+      grpc::ClientContext context;
+      PrepareContext(&context, ChannelConfig{}, absl::Seconds(5));
+      v1::LearnerStatusResponse resumed;
+      ASSERT_TRUE(stub->GetStatus(&context, {}, &resumed).ok()) << what;
+      EXPECT_EQ(resumed.episodes_received(), acknowledged)
+          << what << ": resumed without every acknowledged episode\n" << log;
+      ++restored;
+      l.Signal(SIGKILL);
+      l.Wait(absl::Seconds(30));
+    } else {
+      ASSERT_NE(status, -1) << what << ": neither serving nor stopped after 60 s";
+      EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << what;
+      EXPECT_NE(log.find(damaged.filename().string()), std::string::npos)
+          << what << ": the error does not name the file\n" << log;
+      ++refused;
+    }
+    std::printf("damage: %s -> %s\n", what.c_str(), port > 0 ? "all restored" : "refused, file named");
+    fs::remove_all(copy);
+  }
+  std::printf("damage: %d trials restored everything, %d stopped naming the file\n", restored,
+              refused);
 }
 
 }  // namespace

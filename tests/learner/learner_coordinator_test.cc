@@ -92,6 +92,17 @@ TEST_F(Intake, CheckRefusesOversizedRequestsAndBadEpisodesWithTheirKind) {
   EXPECT_THAT(intake_.Check("a", Request(1, 1, 2), &kind), IsOk());
 }
 
+TEST(IntakeNames, AClientWithoutAnIdGetsOneStableNamePerStream) {
+  v1::SubmitEpisodesRequest r;
+  r.set_actor_id("actor-7");
+  r.set_stream_id(0xabc);
+  EXPECT_EQ(EpisodeIntake::ActorIdOf(r), "actor-7");
+  r.clear_actor_id();
+  EXPECT_EQ(EpisodeIntake::ActorIdOf(r), "anonymous-abc") << "the same on every reconnect";
+  r.set_stream_id(0);
+  EXPECT_EQ(EpisodeIntake::ActorIdOf(r), "anonymous");
+}
+
 TEST_F(Intake, AcceptInsertsInOrderCountsAndAcknowledgesAResendWithoutStoringIt) {
   std::string kind;
   ASSERT_OK_AND_ASSIGN(auto first, Submit(Request(5, 1, 2, 3), &kind));
