@@ -58,22 +58,22 @@ std::atomic<bool> g_stop{false};
 absl::StatusOr<actor::ActorConfig> ConfigFromFlags() {
   OptionMap options;
   if (!absl::GetFlag(FLAGS_config).empty()) {
-    ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+    MPDQN_ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
   }
-  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  MPDQN_RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
   actor::ActorConfig c;
   // The actor reads only the domain and exploration keys; the rest is the learner's.
   OptionReader r(options);
-  ASSIGN_OR_RETURN(c.domain, r.String("domain", "platform"));
+  MPDQN_ASSIGN_OR_RETURN(c.domain, r.String("domain", "platform"));
   c.domain_options = r.Prefixed("domain.");
-  ASSIGN_OR_RETURN(c.exploration, ExplorationConfigFrom(r));
+  MPDQN_ASSIGN_OR_RETURN(c.exploration, ExplorationConfigFrom(r));
   c.evaluation = absl::GetFlag(FLAGS_eval);
   c.actor_id = absl::GetFlag(FLAGS_actor_id);
   if (c.actor_id.empty()) c.actor_id = (c.evaluation ? "eval-" : "actor-") + std::to_string(getpid());
-  ASSIGN_OR_RETURN(c.learner, ChannelFromFlags(absl::GetFlag(FLAGS_learner)));
+  MPDQN_ASSIGN_OR_RETURN(c.learner, ChannelFromFlags(absl::GetFlag(FLAGS_learner)));
   for (absl::string_view target :
        absl::StrSplit(absl::GetFlag(FLAGS_env_servers), ',', absl::SkipWhitespace())) {
-    ASSIGN_OR_RETURN(ChannelConfig env, ChannelFromFlags(std::string(target)));
+    MPDQN_ASSIGN_OR_RETURN(ChannelConfig env, ChannelFromFlags(std::string(target)));
     c.env_servers.push_back(std::move(env));
   }
   if (c.env_servers.empty()) return absl::InvalidArgumentError("--env_servers is empty");
@@ -88,12 +88,12 @@ absl::StatusOr<actor::ActorConfig> ConfigFromFlags() {
   c.submit_window = static_cast<size_t>(absl::GetFlag(FLAGS_submit_window));
   c.ack_log = absl::GetFlag(FLAGS_ack_log);
   c.piece_steps = absl::GetFlag(FLAGS_piece_steps);
-  RETURN_IF_ERROR(c.Validate());
+  MPDQN_RETURN_IF_ERROR(c.Validate());
   return c;
 }
 
 absl::Status Run() {
-  ASSIGN_OR_RETURN(actor::ActorConfig config, ConfigFromFlags());
+  MPDQN_ASSIGN_OR_RETURN(actor::ActorConfig config, ConfigFromFlags());
   nets::ConfigureTorchRuntime(1);
   actor::ActorFigures figures;
   actor::ActorStatusService status_service(&figures, config.learner.auth_token);
@@ -101,12 +101,12 @@ absl::Status Run() {
   if (absl::GetFlag(FLAGS_status_port) >= 0) {
     ServerConfig sc;
     sc.port = absl::GetFlag(FLAGS_status_port);
-    RETURN_IF_ERROR(ServerSecurityFromFlags(&sc));
-    ASSIGN_OR_RETURN(StartedServer started, StartServer(sc, {&status_service}));
+    MPDQN_RETURN_IF_ERROR(ServerSecurityFromFlags(&sc));
+    MPDQN_ASSIGN_OR_RETURN(StartedServer started, StartServer(sc, {&status_service}));
     status_server = std::move(started.server);
     WritePortFile(absl::GetFlag(FLAGS_status_port_file), started.port);
   }
-  ASSIGN_OR_RETURN(auto metrics_server, metrics::StartMetricsFromFlags([&](metrics::MetricsWriter& w) {
+  MPDQN_ASSIGN_OR_RETURN(auto metrics_server, metrics::StartMetricsFromFlags([&](metrics::MetricsWriter& w) {
     v1::ActorStatusResponse s;
     figures.Fill(&s);
     const metrics::Labels id = {{"actor", s.actor_id()}};
@@ -126,7 +126,7 @@ absl::Status Run() {
     w.Gauge("mpdqn_actor_steps_per_second", "Environment steps per second", s.steps_per_second(), id);
     w.Gauge("mpdqn_actor_recent_return", "Return of the last 100 episodes", s.recent_return(), id);
   }));
-  ASSIGN_OR_RETURN(actor::ActorSummary summary, actor::RunActor(config, g_stop, &figures));
+  MPDQN_ASSIGN_OR_RETURN(actor::ActorSummary summary, actor::RunActor(config, g_stop, &figures));
   if (!absl::GetFlag(FLAGS_summary_file).empty()) {
     std::ofstream(absl::GetFlag(FLAGS_summary_file)) << summary.ToJson(config.actor_id) << "\n";
   }

@@ -204,7 +204,7 @@ class ActorLoop final : public StepObserver {
 
 absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atomic<bool>& stop,
                                       ActorFigures* figures) {
-  RETURN_IF_ERROR(config.Validate());
+  MPDQN_RETURN_IF_ERROR(config.Validate());
   if (!config.ack_log.empty() && !std::ofstream(config.ack_log, std::ios::app)) {
     return absl::InvalidArgumentError(absl::StrCat("cannot write the ack log '", config.ack_log, "'"));
   }
@@ -223,7 +223,7 @@ absl::StatusOr<ActorSummary> RunActor(const ActorConfig& config, const std::atom
     spdlog::info("waiting for a policy from {}", config.learner.target);
   }
   if (stop) return summary;
-  ASSIGN_OR_RETURN(nets::NetworkConfig networks, ArchitectureFromProto(watcher.architecture()));
+  MPDQN_ASSIGN_OR_RETURN(nets::NetworkConfig networks, ArchitectureFromProto(watcher.architecture()));
   Backoff backoff(config.seed, &stop, config.backoff);
   ActorLoop loop(config, stop, &watcher, &sink, networks, figures, &summary, &backoff);
   while (!stop && (config.max_episodes == 0 || summary.episodes < config.max_episodes)) {

@@ -7,9 +7,9 @@ namespace mpdqn::actor {
 absl::Status Collector::Step(const v1::StepRequest& request, EpisodeQuota* quota,
                              std::vector<FinishedEpisode>* finished) {
   finished->clear();
-  RETURN_IF_ERROR(env_->Step(request, &response_));
+  MPDQN_RETURN_IF_ERROR(env_->Step(request, &response_));
   steps_ += actor_->num_envs();
-  RETURN_IF_ERROR(actor_->Observe(response_, finished));
+  MPDQN_RETURN_IF_ERROR(actor_->Observe(response_, finished));
   for (FinishedEpisode& f : *finished) {
     f.counted = quota->Take(f.env);
     f.policy_version = policy_version_;
@@ -23,7 +23,7 @@ absl::Status Collector::Run(EpisodeQuota* quota, StepObserver* observer,
   std::vector<FinishedEpisode> finished;
   while (!(stop && stop->load()) && !quota->done()) {
     actor_->Act(observer->BeforeAct(), &request);
-    RETURN_IF_ERROR(Step(request, quota, &finished));
+    MPDQN_RETURN_IF_ERROR(Step(request, quota, &finished));
     if (!observer->AfterStep(finished)) break;
   }
   return absl::OkStatus();

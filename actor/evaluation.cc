@@ -25,7 +25,7 @@ absl::StatusOr<EvaluationResult> EvaluateGreedy(nets::PolicyNetworks policy,
     }
     EvaluationTally tally;
   } greedy;
-  RETURN_IF_ERROR(collector.Run(&quota, &greedy));
+  MPDQN_RETURN_IF_ERROR(collector.Run(&quota, &greedy));
   EvaluationResult r = greedy.tally.Result();
   r.seconds = absl::ToDoubleSeconds(absl::Now() - start);
   return r;

@@ -98,7 +98,7 @@ void PolicyActor::Act(double epsilon, v1::StepRequest* request) {
 
 absl::Status PolicyActor::Observe(const v1::StepResponse& r,
                                   std::vector<FinishedEpisode>* finished) {
-  RETURN_IF_ERROR(CheckResponse(r));
+  MPDQN_RETURN_IF_ERROR(CheckResponse(r));
   int done_index = 0;
   for (int i = 0; i < num_envs_; ++i) {
     Episode& e = building_[i];

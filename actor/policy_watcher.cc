@@ -121,7 +121,7 @@ absl::Status PolicyWatcher::ApplyNewest(nets::PolicyNetworks& policy, uint64_t* 
     version = version_;
   }
   // The applied version follows the weights in use: it moves only when the import succeeded.
-  RETURN_IF_ERROR(nets::ImportParameters(*tensors, policy->ActingModules()));
+  MPDQN_RETURN_IF_ERROR(nets::ImportParameters(*tensors, policy->ActingModules()));
   *applied_version = version;
   return absl::OkStatus();
 }

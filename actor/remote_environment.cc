@@ -8,8 +8,8 @@ absl::StatusOr<std::unique_ptr<RemoteEnvironment>> RemoteEnvironment::Open(
     const ChannelConfig& channel, const v1::OpenSessionRequest& open,
     absl::Duration connect_timeout) {
   auto env = std::make_unique<RemoteEnvironment>();
-  ASSIGN_OR_RETURN(env->client_, EnvClient::Connect(channel, connect_timeout));
-  ASSIGN_OR_RETURN(env->session_, env->client_->OpenSession(open));
+  MPDQN_ASSIGN_OR_RETURN(env->client_, EnvClient::Connect(channel, connect_timeout));
+  MPDQN_ASSIGN_OR_RETURN(env->session_, env->client_->OpenSession(open));
   return env;
 }
 

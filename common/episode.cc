@@ -57,12 +57,12 @@ absl::Status CheckAction(const Episode& e, size_t t, const EpisodeLimits& limits
 }  // namespace
 
 absl::Status Episode::Validate() const {
-  RETURN_IF_ERROR(CheckCounts());
+  MPDQN_RETURN_IF_ERROR(CheckCounts());
   const double inf = std::numeric_limits<double>::infinity();
-  RETURN_IF_ERROR(CheckValues("observations", observations, inf));
-  RETURN_IF_ERROR(CheckValues("params", params, inf));
-  RETURN_IF_ERROR(CheckValues("scores", scores, inf));
-  RETURN_IF_ERROR(CheckValues("rewards", rewards, inf));
+  MPDQN_RETURN_IF_ERROR(CheckValues("observations", observations, inf));
+  MPDQN_RETURN_IF_ERROR(CheckValues("params", params, inf));
+  MPDQN_RETURN_IF_ERROR(CheckValues("scores", scores, inf));
+  MPDQN_RETURN_IF_ERROR(CheckValues("rewards", rewards, inf));
   return absl::OkStatus();
 }
 
@@ -113,7 +113,7 @@ absl::Status ValidateEpisode(const Episode& e, const EpisodeLimits& limits, std:
 }
 
 absl::Status ValidateTransition(const Episode& e, int64_t t, const EpisodeLimits& limits) {
-  RETURN_IF_ERROR(CheckShape(e, limits));
+  MPDQN_RETURN_IF_ERROR(CheckShape(e, limits));
   const size_t s = e.observation_size, p = e.parameter_size, k = e.score_size;
   const size_t u = static_cast<size_t>(t);
   if (t < 0 || u >= e.actions.size() || e.observations.size() < (u + 2) * s ||
@@ -124,11 +124,11 @@ absl::Status ValidateTransition(const Episode& e, int64_t t, const EpisodeLimits
     return absl::InvalidArgumentError(absl::StrCat(
         "transition ", t, " is past the domain's limit of ", limits.max_length));
   }
-  RETURN_IF_ERROR(CheckAction(e, u, limits));
+  MPDQN_RETURN_IF_ERROR(CheckAction(e, u, limits));
   const double cap = kMaxEpisodeValueMagnitude;
-  RETURN_IF_ERROR(CheckValues("observations", e.observations.data() + u * s, 2 * s, u * s, cap));
-  RETURN_IF_ERROR(CheckValues("params", e.params.data() + u * p, p, u * p, cap));
-  RETURN_IF_ERROR(CheckValues("scores", e.scores.data() + u * k, k, u * k, cap));
+  MPDQN_RETURN_IF_ERROR(CheckValues("observations", e.observations.data() + u * s, 2 * s, u * s, cap));
+  MPDQN_RETURN_IF_ERROR(CheckValues("params", e.params.data() + u * p, p, u * p, cap));
+  MPDQN_RETURN_IF_ERROR(CheckValues("scores", e.scores.data() + u * k, k, u * k, cap));
   return CheckValues("rewards", e.rewards.data() + u, 1, u, cap);
 }
 

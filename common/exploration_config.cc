@@ -21,11 +21,11 @@ absl::Status ExplorationConfig::Validate() const {
 
 absl::StatusOr<ExplorationConfig> ExplorationConfigFrom(OptionReader& r) {
   ExplorationConfig c;
-  ASSIGN_OR_RETURN(c.epsilon.initial, r.Double("epsilon_initial", c.epsilon.initial, 0, 1));
-  ASSIGN_OR_RETURN(c.epsilon.final, r.Double("epsilon_final", c.epsilon.final, 0, 1));
-  ASSIGN_OR_RETURN(int episodes, r.Int("epsilon_episodes", 1000, 1, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(c.epsilon.initial, r.Double("epsilon_initial", c.epsilon.initial, 0, 1));
+  MPDQN_ASSIGN_OR_RETURN(c.epsilon.final, r.Double("epsilon_final", c.epsilon.final, 0, 1));
+  MPDQN_ASSIGN_OR_RETURN(int episodes, r.Int("epsilon_episodes", 1000, 1, 1 << 30));
   c.epsilon.episodes = episodes;
-  ASSIGN_OR_RETURN(std::string noise, r.String("param_noise", "ou"));
+  MPDQN_ASSIGN_OR_RETURN(std::string noise, r.String("param_noise", "ou"));
   if (noise == "ou") {
     c.param_noise = ParamNoise::kOrnsteinUhlenbeck;
   } else if (noise == "uniform") {
@@ -36,11 +36,11 @@ absl::StatusOr<ExplorationConfig> ExplorationConfigFrom(OptionReader& r) {
     return absl::InvalidArgumentError(
         absl::StrCat("param_noise '", noise, "' is not one of ou, uniform, none"));
   }
-  ASSIGN_OR_RETURN(c.ou_theta, r.Double("ou_theta", c.ou_theta, 0, 10));
-  ASSIGN_OR_RETURN(c.ou_sigma, r.Double("ou_sigma", c.ou_sigma, 0, 10));
-  ASSIGN_OR_RETURN(c.ou_mu, r.Double("ou_mu", c.ou_mu, -10, 10));
-  ASSIGN_OR_RETURN(c.ou_never_reset, r.Bool("compat_ou_never_reset", false));
-  RETURN_IF_ERROR(c.Validate());
+  MPDQN_ASSIGN_OR_RETURN(c.ou_theta, r.Double("ou_theta", c.ou_theta, 0, 10));
+  MPDQN_ASSIGN_OR_RETURN(c.ou_sigma, r.Double("ou_sigma", c.ou_sigma, 0, 10));
+  MPDQN_ASSIGN_OR_RETURN(c.ou_mu, r.Double("ou_mu", c.ou_mu, -10, 10));
+  MPDQN_ASSIGN_OR_RETURN(c.ou_never_reset, r.Bool("compat_ou_never_reset", false));
+  MPDQN_RETURN_IF_ERROR(c.Validate());
   return c;
 }
 

@@ -13,14 +13,14 @@
 #define MPDQN_CONCAT(a, b) MPDQN_CONCAT_INNER(a, b)
 
 // Returns the status from the enclosing function if `expr` is not OK.
-#define RETURN_IF_ERROR(expr)                              \
-  do {                                                     \
-    ::absl::Status mpdqn_status_ = (expr);                 \
-    if (!mpdqn_status_.ok()) return mpdqn_status_;         \
+#define MPDQN_RETURN_IF_ERROR(expr)                \
+  do {                                             \
+    ::absl::Status mpdqn_status_ = (expr);         \
+    if (!mpdqn_status_.ok()) return mpdqn_status_; \
   } while (0)
 
-// ASSIGN_OR_RETURN(auto x, MakeX()); returns the error status if MakeX() failed.
-#define ASSIGN_OR_RETURN(lhs, rexpr) \
+// MPDQN_ASSIGN_OR_RETURN(auto x, MakeX()); returns the error status if MakeX() failed.
+#define MPDQN_ASSIGN_OR_RETURN(lhs, rexpr) \
   MPDQN_ASSIGN_OR_RETURN_IMPL(MPDQN_CONCAT(mpdqn_statusor_, __LINE__), lhs, rexpr)
 // `statusor` is a name and `lhs` a declaration: neither can be parenthesised.
 // NOLINTBEGIN(bugprone-macro-parentheses)

@@ -86,7 +86,7 @@ absl::Status EnvSession::Step(const v1::StepRequest& req, v1::StepResponse* out,
   // place a step is validated. The buffers keep their capacity for a well-formed request.
   actions_.assign(req.actions().begin(), req.actions().end());
   params_.assign(req.params().begin(), req.params().end());
-  RETURN_IF_ERROR(env_->Step(actions_, params_, obs_.data(), final_obs_.data(), results_.data(), kind));
+  MPDQN_RETURN_IF_ERROR(env_->Step(actions_, params_, obs_.data(), final_obs_.data(), results_.data(), kind));
   out->mutable_observations()->Add(obs_.begin(), obs_.end());
   out->mutable_rewards()->Reserve(n);
   out->mutable_terminals()->Reserve(n);

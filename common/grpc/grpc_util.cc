@@ -133,7 +133,7 @@ absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {
         "token file '%s' is open to %s (mode %04o): chmod 600 '%s'", path,
         (st.st_mode & 007) != 0 ? "others" : "its group", st.st_mode & 07777, path));
   }
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  MPDQN_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   std::string token(absl::StripAsciiWhitespace(text));
   if (token.empty()) return absl::InvalidArgumentError(absl::StrCat("token file '", path, "' is empty"));
   return token;
@@ -141,19 +141,19 @@ absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {
 
 absl::StatusOr<StartedServer> StartServer(const ServerConfig& config,
                                           const std::vector<grpc::Service*>& services) {
-  RETURN_IF_ERROR(config.Validate());
+  MPDQN_RETURN_IF_ERROR(config.Validate());
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   std::shared_ptr<grpc::ServerCredentials> creds;
   if (!config.tls_cert_file.empty()) {
-    ASSIGN_OR_RETURN(std::string cert, ReadFile(config.tls_cert_file));
-    ASSIGN_OR_RETURN(std::string key, ReadFile(config.tls_key_file));
+    MPDQN_ASSIGN_OR_RETURN(std::string cert, ReadFile(config.tls_cert_file));
+    MPDQN_ASSIGN_OR_RETURN(std::string key, ReadFile(config.tls_key_file));
     grpc::SslServerCredentialsOptions opts(
         config.tls_client_ca_file.empty()
             ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
             : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
     if (!config.tls_client_ca_file.empty()) {
-      ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_client_ca_file));
+      MPDQN_ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_client_ca_file));
     }
     opts.pem_key_cert_pairs.push_back({key, cert});
     creds = grpc::SslServerCredentials(opts);
@@ -252,14 +252,14 @@ absl::Status ChannelConfig::Validate() const {
 }
 
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelConfig& config) {
-  RETURN_IF_ERROR(config.Validate());
+  MPDQN_RETURN_IF_ERROR(config.Validate());
   std::shared_ptr<grpc::ChannelCredentials> creds;
   if (!config.tls_ca_file.empty()) {
     grpc::SslCredentialsOptions opts;
-    ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_ca_file));
+    MPDQN_ASSIGN_OR_RETURN(opts.pem_root_certs, ReadFile(config.tls_ca_file));
     if (!config.tls_cert_file.empty()) {
-      ASSIGN_OR_RETURN(opts.pem_cert_chain, ReadFile(config.tls_cert_file));
-      ASSIGN_OR_RETURN(opts.pem_private_key, ReadFile(config.tls_key_file));
+      MPDQN_ASSIGN_OR_RETURN(opts.pem_cert_chain, ReadFile(config.tls_cert_file));
+      MPDQN_ASSIGN_OR_RETURN(opts.pem_private_key, ReadFile(config.tls_key_file));
     }
     creds = grpc::SslCredentials(opts);
   } else {

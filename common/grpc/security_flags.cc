@@ -51,7 +51,7 @@ absl::StatusOr<std::string> TokenFromFlags() {
 }
 
 absl::Status ServerSecurityFromFlags(ServerConfig* server) {
-  ASSIGN_OR_RETURN(server->auth_token, TokenFromFlags());
+  MPDQN_ASSIGN_OR_RETURN(server->auth_token, TokenFromFlags());
   server->tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
   server->tls_key_file = absl::GetFlag(FLAGS_tls_key);
   server->tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
@@ -69,14 +69,14 @@ absl::Status ServerSecurityFromFlags(ServerConfig* server) {
 absl::StatusOr<ChannelConfig> ChannelFromFlags(const std::string& target) {
   ChannelConfig c;
   c.target = target;
-  ASSIGN_OR_RETURN(c.auth_token, TokenFromFlags());
+  MPDQN_ASSIGN_OR_RETURN(c.auth_token, TokenFromFlags());
   c.tls_ca_file = absl::GetFlag(FLAGS_tls_ca);
   if (!c.tls_ca_file.empty()) {
     c.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
     c.tls_key_file = absl::GetFlag(FLAGS_tls_key);
   }
   c.allow_plaintext_token = absl::GetFlag(FLAGS_allow_plaintext_token);
-  RETURN_IF_ERROR(c.Validate());
+  MPDQN_RETURN_IF_ERROR(c.Validate());
   spdlog::debug("connecting to {} ({})", target, c.SecurityMode());
   return c;
 }

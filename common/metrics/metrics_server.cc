@@ -130,7 +130,7 @@ absl::Status MetricsConfig::Validate() const {
 
 absl::StatusOr<std::unique_ptr<MetricsServer>> MetricsServer::Start(const MetricsConfig& config,
                                                                     Collect collect) {
-  RETURN_IF_ERROR(config.Validate());
+  MPDQN_RETURN_IF_ERROR(config.Validate());
   if (config.port == 0) return std::unique_ptr<MetricsServer>();
   if (!IsLoopbackAddress(config.address)) {
     spdlog::warn("metrics endpoint on non-loopback {}: /metrics has no authentication",

@@ -10,7 +10,7 @@ namespace {
 
 absl::StatusOr<std::vector<int64_t>> Layers(OptionReader& r, const std::string& key,
                                             const std::string& def) {
-  ASSIGN_OR_RETURN(std::string text, r.String(key, def));
+  MPDQN_ASSIGN_OR_RETURN(std::string text, r.String(key, def));
   std::vector<int64_t> out;
   for (absl::string_view part : absl::StrSplit(text, ',', absl::SkipWhitespace())) {
     int64_t v = 0;
@@ -24,7 +24,7 @@ absl::StatusOr<std::vector<int64_t>> Layers(OptionReader& r, const std::string& 
 }
 
 absl::StatusOr<Activation> ActivationOf(OptionReader& r, const std::string& key) {
-  ASSIGN_OR_RETURN(std::string a, r.String(key, "relu"));
+  MPDQN_ASSIGN_OR_RETURN(std::string a, r.String(key, "relu"));
   auto parsed = ParseActivation(a);
   if (!parsed.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("option '", key, "': ", parsed.status().message()));
@@ -37,24 +37,24 @@ absl::StatusOr<Activation> ActivationOf(OptionReader& r, const std::string& key)
 absl::StatusOr<NetworkConfig> NetworkConfigFrom(OptionReader& r, int64_t state_size,
                                                 std::vector<int64_t> param_sizes) {
   NetworkConfig c;
-  ASSIGN_OR_RETURN(std::string algorithm, r.String("algorithm", "mpdqn"));
+  MPDQN_ASSIGN_OR_RETURN(std::string algorithm, r.String("algorithm", "mpdqn"));
   if (algorithm == "qpamdp") {
     return absl::InvalidArgumentError(
         "option 'algorithm': qpamdp learns on-policy without networks or a replay memory and "
         "runs in mpdqn-train only (single process; docs/architecture.md, \"Q-PAMDP\")");
   }
-  ASSIGN_OR_RETURN(c.algorithm, ParseAlgorithm(algorithm));
+  MPDQN_ASSIGN_OR_RETURN(c.algorithm, ParseAlgorithm(algorithm));
   c.state_size = state_size;
   c.param_sizes = std::move(param_sizes);
-  ASSIGN_OR_RETURN(c.q_hidden, Layers(r, "q_hidden", "128"));
-  ASSIGN_OR_RETURN(c.actor_hidden, Layers(r, "actor_hidden", "128"));
-  ASSIGN_OR_RETURN(c.q_activation, ActivationOf(r, "q_activation"));
-  ASSIGN_OR_RETURN(c.actor_activation, ActivationOf(r, "actor_activation"));
-  ASSIGN_OR_RETURN(c.q_output_std, r.Double("q_output_std", -1.0, -1.0, 10.0));
-  ASSIGN_OR_RETURN(c.actor_output_std, r.Double("actor_output_std", 1e-4, -1.0, 10.0));
-  ASSIGN_OR_RETURN(std::string init, r.String("passthrough_init", "zero"));
-  RETURN_IF_ERROR(SetPassthroughInit(init, &c));
-  RETURN_IF_ERROR(c.Validate());
+  MPDQN_ASSIGN_OR_RETURN(c.q_hidden, Layers(r, "q_hidden", "128"));
+  MPDQN_ASSIGN_OR_RETURN(c.actor_hidden, Layers(r, "actor_hidden", "128"));
+  MPDQN_ASSIGN_OR_RETURN(c.q_activation, ActivationOf(r, "q_activation"));
+  MPDQN_ASSIGN_OR_RETURN(c.actor_activation, ActivationOf(r, "actor_activation"));
+  MPDQN_ASSIGN_OR_RETURN(c.q_output_std, r.Double("q_output_std", -1.0, -1.0, 10.0));
+  MPDQN_ASSIGN_OR_RETURN(c.actor_output_std, r.Double("actor_output_std", 1e-4, -1.0, 10.0));
+  MPDQN_ASSIGN_OR_RETURN(std::string init, r.String("passthrough_init", "zero"));
+  MPDQN_RETURN_IF_ERROR(SetPassthroughInit(init, &c));
+  MPDQN_RETURN_IF_ERROR(c.Validate());
   return c;
 }
 

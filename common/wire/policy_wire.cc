@@ -20,14 +20,14 @@ void ArchitectureToProto(const nets::NetworkConfig& n, v1::NetworkArchitecture* 
 
 absl::StatusOr<nets::NetworkConfig> ArchitectureFromProto(const v1::NetworkArchitecture& a) {
   nets::NetworkConfig c;
-  ASSIGN_OR_RETURN(c.algorithm, nets::ParseAlgorithm(a.algorithm()));
+  MPDQN_ASSIGN_OR_RETURN(c.algorithm, nets::ParseAlgorithm(a.algorithm()));
   c.state_size = a.state_size();
   c.param_sizes.assign(a.param_sizes().begin(), a.param_sizes().end());
   c.q_hidden.assign(a.q_hidden().begin(), a.q_hidden().end());
   c.actor_hidden.assign(a.actor_hidden().begin(), a.actor_hidden().end());
-  ASSIGN_OR_RETURN(c.q_activation, nets::ParseActivation(a.q_activation()));
-  ASSIGN_OR_RETURN(c.actor_activation, nets::ParseActivation(a.actor_activation()));
-  RETURN_IF_ERROR(c.Validate());
+  MPDQN_ASSIGN_OR_RETURN(c.q_activation, nets::ParseActivation(a.q_activation()));
+  MPDQN_ASSIGN_OR_RETURN(c.actor_activation, nets::ParseActivation(a.actor_activation()));
+  MPDQN_RETURN_IF_ERROR(c.Validate());
   return c;
 }
 

@@ -39,14 +39,14 @@ absl::Status EnvSessionStream::Call(v1::SessionRequest* request, v1::SessionResp
 
 absl::Status EnvSessionStream::Step(const v1::StepRequest& step, v1::StepResponse* out) {
   *request_.mutable_step() = step;
-  RETURN_IF_ERROR(Call(&request_, &response_));
+  MPDQN_RETURN_IF_ERROR(Call(&request_, &response_));
   out->Swap(response_.mutable_step());
   return absl::OkStatus();
 }
 
 absl::Status EnvSessionStream::Reset(const v1::ResetRequest& reset, v1::ResetResponse* out) {
   *request_.mutable_reset() = reset;
-  RETURN_IF_ERROR(Call(&request_, &response_));
+  MPDQN_RETURN_IF_ERROR(Call(&request_, &response_));
   out->Swap(response_.mutable_reset());
   return absl::OkStatus();
 }
@@ -68,7 +68,7 @@ EnvClient::EnvClient(ChannelConfig config, std::shared_ptr<grpc::Channel> channe
 
 absl::StatusOr<std::unique_ptr<EnvClient>> EnvClient::Connect(const ChannelConfig& config,
                                                               absl::Duration connect_timeout) {
-  ASSIGN_OR_RETURN(std::shared_ptr<grpc::Channel> channel, MakeChannel(config));
+  MPDQN_ASSIGN_OR_RETURN(std::shared_ptr<grpc::Channel> channel, MakeChannel(config));
   if (!channel->WaitForConnected(absl::ToChronoTime(absl::Now() + connect_timeout))) {
     return absl::UnavailableError(absl::StrCat("cannot reach env server at ", config.target,
                                                " within ", absl::FormatDuration(connect_timeout)));
@@ -81,7 +81,7 @@ absl::StatusOr<v1::DomainSpec> EnvClient::GetSpec(const v1::GetSpecRequest& requ
   grpc::ClientContext context;
   PrepareContext(&context, config_, deadline);
   v1::GetSpecResponse response;
-  RETURN_IF_ERROR(FromGrpcStatus(stub_->GetSpec(&context, request, &response)));
+  MPDQN_RETURN_IF_ERROR(FromGrpcStatus(stub_->GetSpec(&context, request, &response)));
   return response.spec();
 }
 
@@ -89,7 +89,7 @@ absl::StatusOr<v1::EnvStatusResponse> EnvClient::GetStatus(absl::Duration deadli
   grpc::ClientContext context;
   PrepareContext(&context, config_, deadline);
   v1::EnvStatusResponse response;
-  RETURN_IF_ERROR(FromGrpcStatus(stub_->GetStatus(&context, v1::EnvStatusRequest(), &response)));
+  MPDQN_RETURN_IF_ERROR(FromGrpcStatus(stub_->GetStatus(&context, v1::EnvStatusRequest(), &response)));
   return response;
 }
 
@@ -101,8 +101,8 @@ absl::StatusOr<std::unique_ptr<EnvSessionStream>> EnvClient::OpenSession(
   v1::SessionRequest request;
   *request.mutable_open() = open;
   v1::SessionResponse response;
-  RETURN_IF_ERROR(s->Call(&request, &response));
-  RETURN_IF_ERROR(CheckOpened(open, response.open()));
+  MPDQN_RETURN_IF_ERROR(s->Call(&request, &response));
+  MPDQN_RETURN_IF_ERROR(CheckOpened(open, response.open()));
   s->opened_.Swap(response.mutable_open());
   return s;
 }

@@ -16,10 +16,10 @@ absl::Status VectorEnvConfig::Validate() const {
 }
 
 absl::StatusOr<std::unique_ptr<VectorEnv>> VectorEnv::Create(const VectorEnvConfig& config) {
-  RETURN_IF_ERROR(config.Validate());
+  MPDQN_RETURN_IF_ERROR(config.Validate());
   std::unique_ptr<VectorEnv> v(new VectorEnv());
   for (int i = 0; i < config.num_envs; ++i) {
-    ASSIGN_OR_RETURN(std::unique_ptr<Domain> d,
+    MPDQN_ASSIGN_OR_RETURN(std::unique_ptr<Domain> d,
                      DomainRegistry::Global().Create(config.domain, config.options));
     d->Seed(seeds::VectorEnvSeed(config.seed, i));
     v->envs_.push_back(std::move(d));
@@ -63,7 +63,7 @@ absl::Status VectorEnv::CheckResetIndices(absl::Span<const int> indices) const {
 }
 
 absl::Status VectorEnv::Reset(absl::Span<const int> indices, float* observations) {
-  RETURN_IF_ERROR(CheckResetIndices(indices));
+  MPDQN_RETURN_IF_ERROR(CheckResetIndices(indices));
   const int n = observation_size();
   for (size_t k = 0; k < indices.size(); ++k) {
     const int i = indices[k];

@@ -25,7 +25,7 @@ absl::StatusOr<ParamLossWeighting> ParseWeighting(const std::string& name) {
 }
 
 absl::Status AgentConfig::Validate() const {
-  RETURN_IF_ERROR(networks.Validate());
+  MPDQN_RETURN_IF_ERROR(networks.Validate());
   if (batch_size < 1) return absl::InvalidArgumentError("batch_size must be >= 1");
   if (!(gamma >= 0.0 && gamma <= 1.0)) return absl::InvalidArgumentError("gamma outside [0, 1]");
   if (!(beta >= 0.0 && beta <= 1.0)) return absl::InvalidArgumentError("beta outside [0, 1]");

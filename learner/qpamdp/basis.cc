@@ -32,7 +32,7 @@ absl::Status CheckBounds(const std::vector<int>& index, const std::vector<double
 
 absl::StatusOr<FourierBasis> FourierBasis::Full(std::vector<int> index, std::vector<double> low,
                                                 std::vector<double> high, int order) {
-  RETURN_IF_ERROR(CheckBounds(index, low, high));
+  MPDQN_RETURN_IF_ERROR(CheckBounds(index, low, high));
   if (order < 0 || order > 63) return absl::InvalidArgumentError("Fourier order must be in [0, 63]");
   double terms = std::pow(order + 1.0, static_cast<double>(index.size()));
   if (terms > kMaxTerms) {
@@ -64,7 +64,7 @@ absl::StatusOr<FourierBasis> FourierBasis::Full(std::vector<int> index, std::vec
 absl::StatusOr<FourierBasis> FourierBasis::GoalCustom(std::vector<int> index,
                                                       std::vector<double> low,
                                                       std::vector<double> high) {
-  RETURN_IF_ERROR(CheckBounds(index, low, high));
+  MPDQN_RETURN_IF_ERROR(CheckBounds(index, low, high));
   constexpr int kVars = 14, kDim = 7;
   if (index.size() != kVars) {
     return absl::InvalidArgumentError("the Goal Fourier basis takes exactly 14 variables");

@@ -42,7 +42,7 @@ absl::StatusOr<std::vector<std::vector<T>>> Groups(const std::string& key,
                                                    const std::string& text, int actions) {
   std::vector<std::vector<T>> out;
   for (absl::string_view g : absl::StrSplit(text, ';')) {
-    ASSIGN_OR_RETURN(std::vector<T> v, Numbers<T>(key, g));
+    MPDQN_ASSIGN_OR_RETURN(std::vector<T> v, Numbers<T>(key, g));
     out.push_back(std::move(v));
   }
   if (out.size() == 1 && actions > 1) out.assign(actions, out[0]);
@@ -88,55 +88,55 @@ absl::StatusOr<QpamdpConfig> QpamdpConfig::From(OptionReader& r, const DomainSha
   const int obs = shape.observation_size();
   const int actions = static_cast<int>(shape.param_counts.size());
   if (obs < 1 || actions < 1) return absl::InvalidArgumentError("Q-PAMDP: empty domain");
-  ASSIGN_OR_RETURN(c.sarsa_basis, r.String("sarsa_basis", "fourier"));
+  MPDQN_ASSIGN_OR_RETURN(c.sarsa_basis, r.String("sarsa_basis", "fourier"));
   if (c.sarsa_basis != "fourier" && c.sarsa_basis != "goal_custom") {
     return KeyError("sarsa_basis", "expected fourier or goal_custom");
   }
-  ASSIGN_OR_RETURN(std::string features, r.String("sarsa_features", "all"));
+  MPDQN_ASSIGN_OR_RETURN(std::string features, r.String("sarsa_features", "all"));
   if (features == "all") {
     c.sarsa_features = All(obs);
   } else {
-    ASSIGN_OR_RETURN(c.sarsa_features, Numbers<int>("sarsa_features", features));
+    MPDQN_ASSIGN_OR_RETURN(c.sarsa_features, Numbers<int>("sarsa_features", features));
   }
   if (c.sarsa_features.empty()) return KeyError("sarsa_features", "no variables");
-  RETURN_IF_ERROR(CheckIndices("sarsa_features", c.sarsa_features, obs));
-  ASSIGN_OR_RETURN(c.sarsa_order, r.Int("sarsa_order", 3, 0, 63));
+  MPDQN_RETURN_IF_ERROR(CheckIndices("sarsa_features", c.sarsa_features, obs));
+  MPDQN_ASSIGN_OR_RETURN(c.sarsa_order, r.Int("sarsa_order", 3, 0, 63));
   SarsaConfig& s = c.sarsa;
-  ASSIGN_OR_RETURN(s.alpha, r.Double("sarsa_alpha", s.alpha, 0.0, 1e6));
-  ASSIGN_OR_RETURN(s.gamma, r.Double("sarsa_gamma", s.gamma, 0.0, 1.0));
-  ASSIGN_OR_RETURN(s.lambda, r.Double("sarsa_lambda", s.lambda, 0.0, 1.0));
-  ASSIGN_OR_RETURN(std::string policy, r.String("sarsa_policy", "softmax"));
+  MPDQN_ASSIGN_OR_RETURN(s.alpha, r.Double("sarsa_alpha", s.alpha, 0.0, 1e6));
+  MPDQN_ASSIGN_OR_RETURN(s.gamma, r.Double("sarsa_gamma", s.gamma, 0.0, 1.0));
+  MPDQN_ASSIGN_OR_RETURN(s.lambda, r.Double("sarsa_lambda", s.lambda, 0.0, 1.0));
+  MPDQN_ASSIGN_OR_RETURN(std::string policy, r.String("sarsa_policy", "softmax"));
   if (policy != "softmax" && policy != "epsilon_greedy") {
     return KeyError("sarsa_policy", "expected softmax or epsilon_greedy");
   }
   s.softmax = policy == "softmax";
-  ASSIGN_OR_RETURN(s.temperature, r.Double("sarsa_temperature", s.temperature, 0.0, 1e6));
-  ASSIGN_OR_RETURN(s.epsilon, r.Double("sarsa_epsilon", s.epsilon, 0.0, 1.0));
-  ASSIGN_OR_RETURN(s.cooling, r.Double("sarsa_cooling", s.cooling, 0.0, 1.0));
-  ASSIGN_OR_RETURN(s.scale_alpha, r.Bool("sarsa_scale_alpha", s.scale_alpha));
-  ASSIGN_OR_RETURN(s.gamma_per_substep, r.Bool("sarsa_gamma_per_substep", s.gamma_per_substep));
+  MPDQN_ASSIGN_OR_RETURN(s.temperature, r.Double("sarsa_temperature", s.temperature, 0.0, 1e6));
+  MPDQN_ASSIGN_OR_RETURN(s.epsilon, r.Double("sarsa_epsilon", s.epsilon, 0.0, 1.0));
+  MPDQN_ASSIGN_OR_RETURN(s.cooling, r.Double("sarsa_cooling", s.cooling, 0.0, 1.0));
+  MPDQN_ASSIGN_OR_RETURN(s.scale_alpha, r.Bool("sarsa_scale_alpha", s.scale_alpha));
+  MPDQN_ASSIGN_OR_RETURN(s.gamma_per_substep, r.Bool("sarsa_gamma_per_substep", s.gamma_per_substep));
 
-  ASSIGN_OR_RETURN(std::string pf, r.String("param_features", "all"));
+  MPDQN_ASSIGN_OR_RETURN(std::string pf, r.String("param_features", "all"));
   if (pf == "all") {
     c.param_features.assign(actions, All(obs));
   } else {
-    ASSIGN_OR_RETURN(c.param_features, Groups<int>("param_features", pf, actions));
+    MPDQN_ASSIGN_OR_RETURN(c.param_features, Groups<int>("param_features", pf, actions));
     for (const auto& g : c.param_features) {
-      RETURN_IF_ERROR(CheckIndices("param_features", g, obs));
+      MPDQN_RETURN_IF_ERROR(CheckIndices("param_features", g, obs));
     }
   }
-  ASSIGN_OR_RETURN(std::string pv, r.String("param_variance", "0.0001"));
-  ASSIGN_OR_RETURN(auto variance, Groups<double>("param_variance", pv, actions));
+  MPDQN_ASSIGN_OR_RETURN(std::string pv, r.String("param_variance", "0.0001"));
+  MPDQN_ASSIGN_OR_RETURN(auto variance, Groups<double>("param_variance", pv, actions));
   for (const auto& g : variance) {
     if (g.size() != 1 || g[0] < 0.0) {
       return KeyError("param_variance", "one value >= 0 per action");
     }
     c.param_variance.push_back(g[0]);
   }
-  ASSIGN_OR_RETURN(std::string pi, r.String("param_init", ""));
+  MPDQN_ASSIGN_OR_RETURN(std::string pi, r.String("param_init", ""));
   c.param_init.assign(actions, {});
   if (!pi.empty()) {
-    ASSIGN_OR_RETURN(auto init, Groups<double>("param_init", pi, actions));
+    MPDQN_ASSIGN_OR_RETURN(auto init, Groups<double>("param_init", pi, actions));
     for (int a = 0; a < actions; ++a) {
       const size_t dims = shape.param_counts[a];
       const size_t feats = c.param_features[a].size() + 1;
@@ -154,11 +154,11 @@ absl::StatusOr<QpamdpConfig> QpamdpConfig::From(OptionReader& r, const DomainSha
       }
     }
   }
-  ASSIGN_OR_RETURN(c.enac_alpha, r.Double("enac_alpha", c.enac_alpha, 0.0, 1e6));
-  ASSIGN_OR_RETURN(c.enac_rollouts, r.Int("enac_rollouts", c.enac_rollouts, 1, 100000));
-  ASSIGN_OR_RETURN(c.enac_updates, r.Int("enac_updates", c.enac_updates, 0, 1 << 24));
-  ASSIGN_OR_RETURN(c.enac_normalise, r.Bool("enac_normalise", c.enac_normalise));
-  ASSIGN_OR_RETURN(std::string phi0, r.String("enac_phi0", "bias"));
+  MPDQN_ASSIGN_OR_RETURN(c.enac_alpha, r.Double("enac_alpha", c.enac_alpha, 0.0, 1e6));
+  MPDQN_ASSIGN_OR_RETURN(c.enac_rollouts, r.Int("enac_rollouts", c.enac_rollouts, 1, 100000));
+  MPDQN_ASSIGN_OR_RETURN(c.enac_updates, r.Int("enac_updates", c.enac_updates, 0, 1 << 24));
+  MPDQN_ASSIGN_OR_RETURN(c.enac_normalise, r.Bool("enac_normalise", c.enac_normalise));
+  MPDQN_ASSIGN_OR_RETURN(std::string phi0, r.String("enac_phi0", "bias"));
   if (phi0 != "bias") {
     absl::string_view v = phi0;
     int f;
@@ -168,8 +168,8 @@ absl::StatusOr<QpamdpConfig> QpamdpConfig::From(OptionReader& r, const DomainSha
     }
     c.phi0_feature = f;
   }
-  ASSIGN_OR_RETURN(int initial, r.Int("initial_sarsa_episodes", 10000, 0, 1 << 30));
-  ASSIGN_OR_RETURN(int relearn, r.Int("relearn_episodes", 1000, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(int initial, r.Int("initial_sarsa_episodes", 10000, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(int relearn, r.Int("relearn_episodes", 1000, 0, 1 << 30));
   c.initial_sarsa_episodes = initial;
   c.relearn_episodes = relearn;
   if (c.enac_updates == 0 && c.relearn_episodes == 0) {

@@ -66,12 +66,12 @@ int64_t ReplayMemory::bytes() const {
 }
 
 absl::StatusOr<CheckedEpisode> EpisodeChecker::Check(const Episode& e, std::string* kind) const {
-  RETURN_IF_ERROR(ValidateEpisode(e, limits_, kind));
+  MPDQN_RETURN_IF_ERROR(ValidateEpisode(e, limits_, kind));
   return CheckedEpisode(&e, this);
 }
 
 absl::Status ReplayMemory::InsertEpisode(const Episode& e) {
-  ASSIGN_OR_RETURN(CheckedEpisode checked, checker_.Check(e));
+  MPDQN_ASSIGN_OR_RETURN(CheckedEpisode checked, checker_.Check(e));
   Insert(checked);
   return absl::OkStatus();
 }
@@ -94,7 +94,7 @@ void ReplayMemory::Insert(const CheckedEpisode& checked) {
 }
 
 absl::Status ReplayMemory::InsertTransition(const Episode& e, int64_t t, bool ended) {
-  RETURN_IF_ERROR(ValidateTransition(e, t, config_.limits()));
+  MPDQN_RETURN_IF_ERROR(ValidateTransition(e, t, config_.limits()));
   Store(e, t, ended && (e.terminal || config_.truncation_as_terminal), 0.0);
   return absl::OkStatus();
 }

@@ -72,7 +72,7 @@ absl::StatusOr<EpisodeIntake::Accepted> EpisodeIntake::Accept(
       return duplicate;
     }
   }
-  RETURN_IF_ERROR(open_.Check(actor_id, stream, request.episodes(), checked.episodes, kind));
+  MPDQN_RETURN_IF_ERROR(open_.Check(actor_id, stream, request.episodes(), checked.episodes, kind));
   if (journal_) {
     absl::Status written;
     if (request.actor_id() == actor_id) {

@@ -19,7 +19,7 @@ uint64_t ResidentBytes() {
 }  // namespace
 
 absl::Status LearnerConfig::Validate() const {
-  RETURN_IF_ERROR(core.Validate());
+  MPDQN_RETURN_IF_ERROR(core.Validate());
   if (publish_every < 1) return absl::InvalidArgumentError("publish_every must be >= 1");
   if (checkpoint_every < 0 || keep_checkpoints < 1) {
     return absl::InvalidArgumentError("checkpoint_every must be >= 0 and keep_checkpoints >= 1");
@@ -131,12 +131,12 @@ absl::Status Learner::Submit(const std::string& actor_id,
     stats_.CountError(kind);
     return checked.status();
   }
-  RETURN_IF_ERROR(stats_.Admit(actor_id));
+  MPDQN_RETURN_IF_ERROR(stats_.Admit(actor_id));
   if (request.evaluation()) {
     stats_.ScoreEvaluation(actor_id, request, checked->episodes);
     return absl::OkStatus();
   }
-  RETURN_IF_ERROR(AwaitRoom(max_wait));
+  MPDQN_RETURN_IF_ERROR(AwaitRoom(max_wait));
   absl::StatusOr<EpisodeIntake::Accepted> accepted = intake_.Accept(
       actor_id, request, *checked,
       [this](const std::vector<Insertion>& insertions) { Insert(insertions); }, &kind);
@@ -213,7 +213,7 @@ absl::StatusOr<std::string> Learner::WriteCheckpoint() {
     updates = core_->updates();
     weights = core_->agent().SaveToBytes();
   }
-  RETURN_IF_ERROR(weights.status());
+  MPDQN_RETURN_IF_ERROR(weights.status());
   return recovery_.Write(updates, *weights, position, &intake_);
 }
 
@@ -226,11 +226,11 @@ absl::Status Learner::Resume() {
   opened_ = true;
   auto load = [this](const std::string& path) {
     absl::MutexLock lock(&core_mu_);
-    RETURN_IF_ERROR(core_->agent().Load(path));
+    MPDQN_RETURN_IF_ERROR(core_->agent().Load(path));
     core_->RestartRateLimit();
     return absl::OkStatus();
   };
-  ASSIGN_OR_RETURN(
+  MPDQN_ASSIGN_OR_RETURN(
       Recovery::Resumed resumed,
       recovery_.Resume(load, &intake_,
                        [this](const std::vector<Insertion>& insertions) { Insert(insertions); }));

@@ -104,19 +104,19 @@ absl::StatusOr<v1::DomainSpec> FetchSpec(const ChannelConfig& channel, const std
 // server) and the flags.
 absl::StatusOr<learner::LearnerConfig> ConfigFromFlags(const ChannelConfig& env_channel) {
   if (absl::GetFlag(FLAGS_config).empty()) return absl::InvalidArgumentError("--config is required");
-  ASSIGN_OR_RETURN(OptionMap options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
-  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  MPDQN_ASSIGN_OR_RETURN(OptionMap options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+  MPDQN_RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
   // The networks are sized from the domain's spec, which an env server gives.
   std::string domain;
   OptionMap domain_options;
-  RETURN_IF_ERROR(learner::PresetDomainFrom(options, &domain, &domain_options));
+  MPDQN_RETURN_IF_ERROR(learner::PresetDomainFrom(options, &domain, &domain_options));
   if (!(absl::GetFlag(FLAGS_spec_timeout_s) > 0)) {
     return absl::InvalidArgumentError("--spec_timeout_s must be positive");
   }
-  ASSIGN_OR_RETURN(v1::DomainSpec spec,
+  MPDQN_ASSIGN_OR_RETURN(v1::DomainSpec spec,
                    FetchSpec(env_channel, domain, domain_options,
                              absl::Seconds(absl::GetFlag(FLAGS_spec_timeout_s))));
-  ASSIGN_OR_RETURN(learner::Preset trainer, learner::PresetFrom(options, spec));
+  MPDQN_ASSIGN_OR_RETURN(learner::Preset trainer, learner::PresetFrom(options, spec));
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
   torch::manual_seed(trainer.seed);
   learner::LearnerConfig config;
@@ -131,7 +131,7 @@ absl::StatusOr<learner::LearnerConfig> ConfigFromFlags(const ChannelConfig& env_
   config.journal = absl::GetFlag(FLAGS_journal);
   config.journal_fsync = absl::GetFlag(FLAGS_journal_fsync);
   config.per_step = trainer.per_step;
-  RETURN_IF_ERROR(config.Validate());
+  MPDQN_RETURN_IF_ERROR(config.Validate());
   return config;
 }
 
@@ -195,22 +195,22 @@ absl::Status Run() {
   server.port = absl::GetFlag(FLAGS_port);
   server.insecure = absl::GetFlag(FLAGS_insecure);
   server.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
-  RETURN_IF_ERROR(ServerSecurityFromFlags(&server));
+  MPDQN_RETURN_IF_ERROR(ServerSecurityFromFlags(&server));
   const double metrics_every_s = absl::GetFlag(FLAGS_metrics_every_s);
   if (!(metrics_every_s >= 0.1)) return absl::InvalidArgumentError("--metrics_every_s must be >= 0.1");
-  ASSIGN_OR_RETURN(ChannelConfig env_channel, ChannelFromFlags(absl::GetFlag(FLAGS_env_server)));
-  ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
-  ASSIGN_OR_RETURN(learner::LearnerConfig config, ConfigFromFlags(env_channel));
+  MPDQN_ASSIGN_OR_RETURN(ChannelConfig env_channel, ChannelFromFlags(absl::GetFlag(FLAGS_env_server)));
+  MPDQN_ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
+  MPDQN_ASSIGN_OR_RETURN(learner::LearnerConfig config, ConfigFromFlags(env_channel));
   learner::Learner learner(config, device);
-  RETURN_IF_ERROR(Open(learner, config.checkpoint_dir));
+  MPDQN_RETURN_IF_ERROR(Open(learner, config.checkpoint_dir));
 
   learner::LearnerServiceImpl service(&learner, server.auth_token);
-  ASSIGN_OR_RETURN(StartedServer started, StartServer(server, {&service}));
+  MPDQN_ASSIGN_OR_RETURN(StartedServer started, StartServer(server, {&service}));
   learner.Start();
   spdlog::info("mpdqn-learner: {} on {} ({}), device {}, listening on {}:{}",
                nets::AlgorithmName(config.core.agent.networks.algorithm), config.domain,
                absl::GetFlag(FLAGS_config), device.str(), server.address, started.port);
-  ASSIGN_OR_RETURN(auto metrics_server, metrics::StartMetricsFromFlags([&](metrics::MetricsWriter& w) {
+  MPDQN_ASSIGN_OR_RETURN(auto metrics_server, metrics::StartMetricsFromFlags([&](metrics::MetricsWriter& w) {
     v1::LearnerStatusResponse status;
     learner.FillStatus(&status);
     learner::WriteLearnerMetrics(status, learner.stats().submit_latency.Take(), w);

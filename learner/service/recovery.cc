@@ -19,7 +19,7 @@ absl::Status Recovery::StartFresh(EpisodeIntake* intake) {
         "): pass --resume (or --resume_if_any) to go on with it, or choose another directory"));
   }
   if (!config_.journal) return absl::OkStatus();
-  ASSIGN_OR_RETURN(std::unique_ptr<EpisodeJournal> journal,
+  MPDQN_ASSIGN_OR_RETURN(std::unique_ptr<EpisodeJournal> journal,
                    EpisodeJournal::Open(JournalDir(), config_.journal_fsync, nullptr));
   if (journal->next_index() > 0) {
     return absl::FailedPreconditionError(absl::StrCat(
@@ -74,14 +74,14 @@ absl::StatusOr<Recovery::Resumed> Recovery::Resume(
             out.from, ") counts only ", counted));
       }
       any_record = true;
-      RETURN_IF_ERROR(intake->Replay(index, index < counted, r, insert));
+      MPDQN_RETURN_IF_ERROR(intake->Replay(index, index < counted, r, insert));
       if (index >= counted) {
         ++out.records;
         out.episodes += static_cast<uint64_t>(r.episodes_size());
       }
       return absl::OkStatus();
     };
-    ASSIGN_OR_RETURN(std::unique_ptr<EpisodeJournal> journal,
+    MPDQN_ASSIGN_OR_RETURN(std::unique_ptr<EpisodeJournal> journal,
                      EpisodeJournal::Open(JournalDir(), config_.journal_fsync, visit));
     if (journal->next_index() < counted) {
       return absl::DataLossError(absl::StrCat("the checkpoint ", out.from, " counts ", counted,
@@ -109,7 +109,7 @@ absl::StatusOr<std::string> Recovery::Write(int64_t updates, const std::string& 
     if (!out) return absl::InternalError(absl::StrCat("writing '", tmp, "' failed"));
     return absl::OkStatus();
   };
-  ASSIGN_OR_RETURN(std::string path, store_.Write(updates, save, position));
+  MPDQN_ASSIGN_OR_RETURN(std::string path, store_.Write(updates, save, position));
   if (position.journal()) {
     // Records every kept checkpoint counts are needed no more (the checkpoint is durable by
     // now). A kept checkpoint that does not check keeps every record: a resume may fall back.

@@ -68,7 +68,7 @@ absl::StatusOr<v1::CheckpointMetadata> ReadChecked(const Entry& e, CheckpointChe
   std::stringstream bytes;
   bytes << in.rdbuf();
   if (!in) return absl::InternalError(absl::StrCat("reading ", meta_path));
-  ASSIGN_OR_RETURN(v1::CheckpointMetadata meta,
+  MPDQN_ASSIGN_OR_RETURN(v1::CheckpointMetadata meta,
                    CheckpointStore::DecodeMetadata(bytes.str(), meta_path));
   if (meta.updates() != e.updates) {
     return absl::DataLossError(absl::StrCat(meta_path, " is for ", meta.updates(),
@@ -77,7 +77,7 @@ absl::StatusOr<v1::CheckpointMetadata> ReadChecked(const Entry& e, CheckpointChe
   if (checks == CheckpointChecks::kMetadata) return meta;
   uint64_t size = 0;
   uint32_t crc = 0;
-  RETURN_IF_ERROR(FileChecksum(e.path.string(), &size, &crc));
+  MPDQN_RETURN_IF_ERROR(FileChecksum(e.path.string(), &size, &crc));
   if (size != meta.weights_bytes() || crc != meta.weights_crc32()) {
     return absl::DataLossError(absl::StrFormat(
         "checkpoint %s is damaged: %d bytes with CRC-32 %08x, its metadata says %d bytes with "
@@ -133,26 +133,26 @@ absl::StatusOr<std::string> CheckpointStore::Write(
   if (ec) return absl::InternalError(absl::StrCat("creating '", dir_, "': ", ec.message()));
   const std::string path = absl::StrCat(dir_, "/checkpoint-", updates, ".pt");
   const std::string tmp = path + ".tmp", meta = path + ".meta";
-  RETURN_IF_ERROR(save(tmp));
-  RETURN_IF_ERROR(SyncFile(tmp));
+  MPDQN_RETURN_IF_ERROR(save(tmp));
+  MPDQN_RETURN_IF_ERROR(SyncFile(tmp));
   uint64_t size = 0;
   uint32_t crc = 0;
-  RETURN_IF_ERROR(FileChecksum(tmp, &size, &crc));
+  MPDQN_RETURN_IF_ERROR(FileChecksum(tmp, &size, &crc));
   metadata.set_format(kFormat);
   metadata.set_updates(updates);
   metadata.set_weights_bytes(size);
   metadata.set_weights_crc32(crc);
-  RETURN_IF_ERROR(WriteFileSynced(meta + ".tmp", EncodeMetadata(metadata)));
+  MPDQN_RETURN_IF_ERROR(WriteFileSynced(meta + ".tmp", EncodeMetadata(metadata)));
   fs::rename(meta + ".tmp", meta, ec);
   if (!ec) fs::rename(tmp, path, ec);
   if (ec) return absl::InternalError(absl::StrCat("renaming checkpoint: ", ec.message()));
-  RETURN_IF_ERROR(SyncDir(dir_));
+  MPDQN_RETURN_IF_ERROR(SyncDir(dir_));
   const std::vector<Entry> all = ListEntries(dir_);
   for (size_t i = static_cast<size_t>(std::max(keep_, 1)); i < all.size(); ++i) {
     fs::remove(all[i].path, ec);
     fs::remove(all[i].path.string() + ".meta", ec);
   }
-  if (all.size() > static_cast<size_t>(std::max(keep_, 1))) RETURN_IF_ERROR(SyncDir(dir_));
+  if (all.size() > static_cast<size_t>(std::max(keep_, 1))) MPDQN_RETURN_IF_ERROR(SyncDir(dir_));
   return path;
 }
 

@@ -168,11 +168,11 @@ absl::StatusOr<ScanResult> Scan(const std::string& dir, const EpisodeJournal::Vi
           in.close();
           fs::resize_file(segment.path, offset, ec);
           if (ec) return absl::InternalError(absl::StrCat("truncating ", segment.path.string()));
-          RETURN_IF_ERROR(SyncFile(segment.path.string()));
+          MPDQN_RETURN_IF_ERROR(SyncFile(segment.path.string()));
         }
         break;
       }
-      if (visit) RETURN_IF_ERROR(visit(result.next_index, request));
+      if (visit) MPDQN_RETURN_IF_ERROR(visit(result.next_index, request));
       ++result.next_index;
       offset += 8 + length;
     }
@@ -200,10 +200,10 @@ absl::StatusOr<std::unique_ptr<EpisodeJournal>> EpisodeJournal::Open(const std::
   fs::create_directories(dir, ec);
   if (ec) return absl::InternalError(absl::StrCat("creating '", dir, "': ", ec.message()));
   std::unique_ptr<EpisodeJournal> journal(new EpisodeJournal(dir, fsync, segment_bytes));
-  ASSIGN_OR_RETURN(ScanResult scan, Scan(dir, visit, /*repair=*/true));
+  MPDQN_ASSIGN_OR_RETURN(ScanResult scan, Scan(dir, visit, /*repair=*/true));
   journal->next_index_ = scan.next_index;
   if (scan.last_file.empty()) {
-    RETURN_IF_ERROR(journal->StartSegment());
+    MPDQN_RETURN_IF_ERROR(journal->StartSegment());
   } else {
     journal->fd_ = ::open(scan.last_file.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
     if (journal->fd_ < 0) {
@@ -253,8 +253,8 @@ absl::Status EpisodeJournal::Recover() {
 }
 
 absl::Status EpisodeJournal::Append(const v1::SubmitEpisodesRequest& request) {
-  if (broken_) RETURN_IF_ERROR(Recover());
-  if (segment_size_ >= segment_bytes_) RETURN_IF_ERROR(StartSegment());
+  if (broken_) MPDQN_RETURN_IF_ERROR(Recover());
+  if (segment_size_ >= segment_bytes_) MPDQN_RETURN_IF_ERROR(StartSegment());
   const size_t length = request.ByteSizeLong();
   if (length == 0) return absl::InvalidArgumentError("an empty journal record");
   if (length > kMaxRecordBytes) {

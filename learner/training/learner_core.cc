@@ -9,8 +9,8 @@
 namespace mpdqn::learner {
 
 absl::Status LearnerCoreConfig::Validate() const {
-  RETURN_IF_ERROR(agent.Validate());
-  RETURN_IF_ERROR(replay.Validate());
+  MPDQN_RETURN_IF_ERROR(agent.Validate());
+  MPDQN_RETURN_IF_ERROR(replay.Validate());
   if (initial_memory_threshold < 0) {
     return absl::InvalidArgumentError("initial_memory_threshold must be >= 0");
   }
@@ -27,11 +27,11 @@ RateLimiterConfig LearnerCoreConfig::rate_limiter() const {
 }
 
 absl::Status RateLimitFrom(OptionReader& r, LearnerCoreConfig* c) {
-  ASSIGN_OR_RETURN(c->updates_per_transition,
+  MPDQN_ASSIGN_OR_RETURN(c->updates_per_transition,
                    r.Double("updates_per_transition", c->updates_per_transition, 1e-6, 1e6));
-  ASSIGN_OR_RETURN(int threshold, r.Int("initial_memory_threshold", 0, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(int threshold, r.Int("initial_memory_threshold", 0, 0, 1 << 30));
   c->initial_memory_threshold = threshold;
-  ASSIGN_OR_RETURN(c->free_running, r.Bool("free_running", false));
+  MPDQN_ASSIGN_OR_RETURN(c->free_running, r.Bool("free_running", false));
   return absl::OkStatus();
 }
 
@@ -45,7 +45,7 @@ LearnerCore::LearnerCore(const LearnerCoreConfig& config, torch::Device device)
 }
 
 absl::Status LearnerCore::InsertEpisode(const Episode& episode) {
-  ASSIGN_OR_RETURN(CheckedEpisode checked, replay_.checker().Check(episode));
+  MPDQN_ASSIGN_OR_RETURN(CheckedEpisode checked, replay_.checker().Check(episode));
   Insert(checked);
   return absl::OkStatus();
 }
@@ -63,7 +63,7 @@ absl::Status LearnerCore::InsertTransition(const Episode& episode, int64_t t, bo
         "transition is known only when its episode ends");
   }
   const int64_t before = replay_.inserted_total();
-  RETURN_IF_ERROR(replay_.InsertTransition(episode, t, ended));
+  MPDQN_RETURN_IF_ERROR(replay_.InsertTransition(episode, t, ended));
   limiter_.Inserted(replay_.inserted_total() - before);
   return absl::OkStatus();
 }

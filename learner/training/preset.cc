@@ -16,7 +16,7 @@ namespace {
 constexpr int64_t kMaxEpisodeSteps = 10'000'000;
 
 absl::Status ReadDomain(OptionReader& r, std::string* domain, OptionMap* domain_options) {
-  ASSIGN_OR_RETURN(*domain, r.String("domain", "platform"));
+  MPDQN_ASSIGN_OR_RETURN(*domain, r.String("domain", "platform"));
   *domain_options = r.Prefixed("domain.");
   return absl::OkStatus();
 }
@@ -32,17 +32,17 @@ absl::Status PresetDomainFrom(const OptionMap& options, std::string* domain,
 absl::StatusOr<Preset> PresetFrom(const OptionMap& options, const v1::DomainSpec& spec) {
   OptionReader r(options);
   Preset t;
-  RETURN_IF_ERROR(ReadDomain(r, &t.domain, &t.domain_options));
-  ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
+  MPDQN_RETURN_IF_ERROR(ReadDomain(r, &t.domain, &t.domain_options));
+  MPDQN_ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
   t.episodes = episodes;
-  ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
   t.seed = static_cast<uint64_t>(seed);
-  ASSIGN_OR_RETURN(t.num_envs, r.Int("num_envs", 1, 1, 4096));
-  ASSIGN_OR_RETURN(t.eval_episodes, r.Int("eval_episodes", 1000, 0, 1 << 30));
-  ASSIGN_OR_RETURN(t.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
-  ASSIGN_OR_RETURN(t.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
-  ASSIGN_OR_RETURN(t.eval_envs, r.Int("eval_envs", 100, 1, 4096));
-  ASSIGN_OR_RETURN(std::string target, r.String("target_eval_return", "none"));
+  MPDQN_ASSIGN_OR_RETURN(t.num_envs, r.Int("num_envs", 1, 1, 4096));
+  MPDQN_ASSIGN_OR_RETURN(t.eval_episodes, r.Int("eval_episodes", 1000, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(t.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(t.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(t.eval_envs, r.Int("eval_envs", 100, 1, 4096));
+  MPDQN_ASSIGN_OR_RETURN(std::string target, r.String("target_eval_return", "none"));
   if (target != "none") {
     if (!absl::SimpleAtod(target, &t.target_eval_return) || !std::isfinite(t.target_eval_return)) {
       return absl::InvalidArgumentError(absl::StrCat(
@@ -65,15 +65,15 @@ absl::StatusOr<Preset> PresetFrom(const OptionMap& options, const v1::DomainSpec
   }
   std::vector<int64_t> param_sizes;
   for (const auto& a : spec.actions()) param_sizes.push_back(a.parameters_size());
-  ASSIGN_OR_RETURN(nets::NetworkConfig networks,
+  MPDQN_ASSIGN_OR_RETURN(nets::NetworkConfig networks,
                    nets::NetworkConfigFrom(r, spec.observation_size(), param_sizes));
   t.core.seed = t.seed;
-  ASSIGN_OR_RETURN(t.core.agent, AgentConfigFrom(r, networks));
-  ASSIGN_OR_RETURN(t.core.replay, ReplayConfigFrom(r, t.core.agent));
+  MPDQN_ASSIGN_OR_RETURN(t.core.agent, AgentConfigFrom(r, networks));
+  MPDQN_ASSIGN_OR_RETURN(t.core.replay, ReplayConfigFrom(r, t.core.agent));
   t.core.replay.max_episode_length = spec.max_episode_steps();
-  RETURN_IF_ERROR(RateLimitFrom(r, &t.core));
-  ASSIGN_OR_RETURN(t.exploration, ExplorationConfigFrom(r));
-  ASSIGN_OR_RETURN(std::string insert, r.String("replay_insert", "auto"));
+  MPDQN_RETURN_IF_ERROR(RateLimitFrom(r, &t.core));
+  MPDQN_ASSIGN_OR_RETURN(t.exploration, ExplorationConfigFrom(r));
+  MPDQN_ASSIGN_OR_RETURN(std::string insert, r.String("replay_insert", "auto"));
   if (insert == "auto") {
     t.per_step = t.core.agent.beta == 0.0;
   } else if (insert == "step" || insert == "episode") {
@@ -87,8 +87,8 @@ absl::StatusOr<Preset> PresetFrom(const OptionMap& options, const v1::DomainSpec
         "replay_insert = step needs one-step targets (beta = 0); mixed n-step targets need "
         "whole episodes");
   }
-  RETURN_IF_ERROR(r.CheckAllUsed());
-  RETURN_IF_ERROR(t.core.Validate());
+  MPDQN_RETURN_IF_ERROR(r.CheckAllUsed());
+  MPDQN_RETURN_IF_ERROR(t.core.Validate());
   return t;
 }
 

@@ -109,7 +109,7 @@ absl::StatusOr<std::string> Status(const ChannelConfig& channel,
   grpc::ClientContext context;
   PrepareContext(&context, channel, deadline);
   v1::ActorStatusResponse s;
-  RETURN_IF_ERROR(FromGrpcStatus(v1::ActorService::NewStub(ch)->GetStatus(&context, {}, &s)));
+  MPDQN_RETURN_IF_ERROR(FromGrpcStatus(v1::ActorService::NewStub(ch)->GetStatus(&context, {}, &s)));
   return json ? Json(s) : ActorTable(s);
 }
 

@@ -57,11 +57,11 @@ absl::Status Run() {
   if (grid < 2 || grid > 10001) return absl::InvalidArgumentError("--grid must be in [2, 10001]");
   OptionMap options;
   if (!absl::GetFlag(FLAGS_config).empty()) {
-    ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+    MPDQN_ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
   }
-  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  MPDQN_RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
   nets::ConfigureTorchRuntime(1);
-  ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
+  MPDQN_ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
   const nets::NetworkConfig& net = config.core.agent.networks;
   if (!nets::IsPdqnFamily(net.algorithm)) {
     return absl::InvalidArgumentError("mpdqn-sensitivity takes a P-DQN, MP-DQN or SP-DQN agent");
@@ -72,13 +72,13 @@ absl::Status Run() {
     return absl::InvalidArgumentError(absl::StrCat("--action must be in [0, ", k_count,
                                                    "), --sweep_param in [0, ", p, ")"));
   }
-  ASSIGN_OR_RETURN(auto trainer, learner::Trainer::Create(config, torch::kCPU));
-  RETURN_IF_ERROR(trainer->core().agent().Load(absl::GetFlag(FLAGS_load)));
+  MPDQN_ASSIGN_OR_RETURN(auto trainer, learner::Trainer::Create(config, torch::kCPU));
+  MPDQN_RETURN_IF_ERROR(trainer->core().agent().Load(absl::GetFlag(FLAGS_load)));
   nets::PolicyNetworks policy = trainer->core().agent().online();
   torch::NoGradGuard no_grad;
 
   // The states of greedy episodes on the evaluation seeds.
-  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(actor::OpenRequestFor(
+  MPDQN_ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(actor::OpenRequestFor(
                                  config.domain, config.domain_options, 1,
                                  seeds::TrainerEvaluation(config.seed))));
   actor::PolicyActor acting(policy, env->opened(), ExplorationConfig(), 0);
@@ -90,7 +90,7 @@ absl::Status Run() {
   double returns = 0.0;
   while (!quota.done()) {
     acting.Act(-1.0, &request);
-    RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
+    MPDQN_RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
     for (const actor::FinishedEpisode& f : finished) {
       if (!f.counted) continue;
       returns += f.summary.episode_return;

@@ -118,10 +118,10 @@ double MaxAbsDiff(const ListValue& list, torch::nn::Module& module) {
 
 absl::Status Run() {
   OptionMap options;
-  ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
-  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  MPDQN_ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+  MPDQN_RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
   nets::ConfigureTorchRuntime(1);
-  ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
+  MPDQN_ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
   std::unique_ptr<learner::Agent> agent = learner::MakeAgent(config.core.agent, torch::kCPU, 1);
   learner::ReplayConfig rc = config.core.replay;
   rc.max_episode_length = 0;
@@ -130,14 +130,14 @@ absl::Status Run() {
 
   if (!absl::GetFlag(FLAGS_save_own_init).empty()) {
     auto own = learner::MakeAgent(config.core.agent, torch::kCPU, config.seed);
-    RETURN_IF_ERROR(own->Save(absl::GetFlag(FLAGS_save_own_init)));
+    MPDQN_RETURN_IF_ERROR(own->Save(absl::GetFlag(FLAGS_save_own_init)));
     std::printf("saved our initial agent (seed %llu) to %s\n",
                 static_cast<unsigned long long>(config.seed), absl::GetFlag(FLAGS_save_own_init).c_str());
     return absl::OkStatus();
   }
   if (!absl::GetFlag(FLAGS_probe_checkpoint).empty()) {
     // Greedy output of a saved agent at Platform's (deterministic) first state.
-    RETURN_IF_ERROR(agent->Load(absl::GetFlag(FLAGS_probe_checkpoint)));
+    MPDQN_RETURN_IF_ERROR(agent->Load(absl::GetFlag(FLAGS_probe_checkpoint)));
     const std::vector<float> s0 = {-0.9620853066444397f, -1.0f, -0.5555555820465088f, -1.0f,
                                    0.8181818127632141f, 1.0f, 0.914893627166748f, -1.0f, -1.0f};
     torch::NoGradGuard no_grad;
@@ -153,7 +153,7 @@ absl::Status Run() {
     open.set_domain(config.domain);
     open.set_num_envs(1);
     open.set_seed(config.seed);
-    ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(open));
+    MPDQN_ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(open));
     std::ifstream trace(absl::GetFlag(FLAGS_trace));
     std::string text;
     v1::StepRequest request;
@@ -171,7 +171,7 @@ absl::Status Run() {
       request.Clear();
       request.add_actions(static_cast<int>(F(r, "action").number_value()));
       for (float x : Floats(F(r, "params"))) request.add_params(x);
-      RETURN_IF_ERROR(env->Step(request, &response));
+      MPDQN_RETURN_IF_ERROR(env->Step(request, &response));
       const std::vector<float> next = Floats(F(r, "next_state"));
       const bool done = response.terminals(0) || response.truncations(0);
       const float* got_next = done ? response.final_observations().data() : response.observations().data();
@@ -244,11 +244,11 @@ absl::Status Run() {
       return absl::OkStatus();
     }
     if (kind == "init") {
-      RETURN_IF_ERROR(LoadInto(F(r, "actor").list_value(), agent->online()->q()));
-      RETURN_IF_ERROR(LoadInto(F(r, "actor_param").list_value(), *agent->online()->param_actor()));
+      MPDQN_RETURN_IF_ERROR(LoadInto(F(r, "actor").list_value(), agent->online()->q()));
+      MPDQN_RETURN_IF_ERROR(LoadInto(F(r, "actor_param").list_value(), *agent->online()->param_actor()));
       agent->SyncTargets();
       if (!absl::GetFlag(FLAGS_save_init).empty()) {
-        RETURN_IF_ERROR(agent->Save(absl::GetFlag(FLAGS_save_init)));
+        MPDQN_RETURN_IF_ERROR(agent->Save(absl::GetFlag(FLAGS_save_init)));
         std::printf("saved the reference's initial agent to %s (mpdqn-train --load)\n",
                     absl::GetFlag(FLAGS_save_init).c_str());
         return absl::OkStatus();
@@ -285,7 +285,7 @@ absl::Status Run() {
       e.params = Floats(F(r, "params"));
       e.rewards = {F(r, "reward").number_value()};
       e.terminal = F(r, "terminal").bool_value();
-      RETURN_IF_ERROR(replay.InsertEpisode(e));
+      MPDQN_RETURN_IF_ERROR(replay.InsertEpisode(e));
       ++steps;
       have_pending = false;
       if (!e.terminal) predict(next);

@@ -50,31 +50,31 @@ bool IsQpamdp(const OptionMap& options) {
 absl::StatusOr<QpamdpRunConfig> QpamdpRunConfigFrom(const OptionMap& options) {
   OptionReader r(options);
   QpamdpRunConfig c;
-  ASSIGN_OR_RETURN(std::string algorithm, r.String("algorithm", "qpamdp"));
+  MPDQN_ASSIGN_OR_RETURN(std::string algorithm, r.String("algorithm", "qpamdp"));
   if (algorithm != "qpamdp") return absl::InvalidArgumentError("not a Q-PAMDP preset");
-  ASSIGN_OR_RETURN(c.domain, r.String("domain", "platform"));
+  MPDQN_ASSIGN_OR_RETURN(c.domain, r.String("domain", "platform"));
   c.domain_options = r.Prefixed("domain.");
-  ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(int episodes, r.Int("episodes", 2000, 1, 1 << 30));
   c.episodes = episodes;
-  ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(int seed, r.Int("seed", 1, 0, 1 << 30));
   c.seed = static_cast<uint64_t>(seed);
-  ASSIGN_OR_RETURN(int num_envs, r.Int("num_envs", 1, 1, 1));  // on-policy, one environment
+  MPDQN_ASSIGN_OR_RETURN(int num_envs, r.Int("num_envs", 1, 1, 1));  // on-policy, one environment
   (void)num_envs;
-  ASSIGN_OR_RETURN(c.eval_episodes, r.Int("eval_episodes", 1000, 0, 1 << 30));
-  ASSIGN_OR_RETURN(c.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
-  ASSIGN_OR_RETURN(c.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
-  ASSIGN_OR_RETURN(c.eval_envs, r.Int("eval_envs", 100, 1, 4096));
-  ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(c, 1, 1)));
+  MPDQN_ASSIGN_OR_RETURN(c.eval_episodes, r.Int("eval_episodes", 1000, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(c.eval_every, r.Int("eval_every", 0, 0, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(c.periodic_eval_episodes, r.Int("periodic_eval_episodes", 100, 1, 1 << 30));
+  MPDQN_ASSIGN_OR_RETURN(c.eval_envs, r.Int("eval_envs", 100, 1, 4096));
+  MPDQN_ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(c, 1, 1)));
   c.shape = ShapeOf(probe->spec());
-  ASSIGN_OR_RETURN(c.agent, qpamdp::QpamdpConfig::From(r, c.shape));
-  RETURN_IF_ERROR(r.CheckAllUsed());
+  MPDQN_ASSIGN_OR_RETURN(c.agent, qpamdp::QpamdpConfig::From(r, c.shape));
+  MPDQN_RETURN_IF_ERROR(r.CheckAllUsed());
   return c;
 }
 
 absl::StatusOr<std::unique_ptr<QpamdpTrainer>> QpamdpTrainer::Create(
     const QpamdpRunConfig& config) {
-  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(OpenRequest(config, 1, config.seed)));
-  ASSIGN_OR_RETURN(auto agent, qpamdp::QpamdpAgent::Create(config.agent, config.shape,
+  MPDQN_ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(OpenRequest(config, 1, config.seed)));
+  MPDQN_ASSIGN_OR_RETURN(auto agent, qpamdp::QpamdpAgent::Create(config.agent, config.shape,
                                                            seeds::TrainerExploration(config.seed)));
   return std::unique_ptr<QpamdpTrainer>(
       new QpamdpTrainer(config, std::move(env), std::move(agent)));
@@ -119,8 +119,8 @@ absl::Status QpamdpTrainer::Train(
     while (true) {
       request.set_actions(0, action);
       agent_->Parameters(request.mutable_params()->mutable_data());
-      RETURN_IF_ERROR(env_->Step(request, &response));
-      RETURN_IF_ERROR(CheckResponse(response, 1, obs));
+      MPDQN_RETURN_IF_ERROR(env_->Step(request, &response));
+      MPDQN_RETURN_IF_ERROR(CheckResponse(response, 1, obs));
       ++p.steps;
       const bool done = response.terminals(0) || response.truncations(0);
       // The reference's rollout treats every end (the domain's, or gym's TimeLimit) as terminal.
@@ -128,7 +128,7 @@ absl::Status QpamdpTrainer::Train(
           done ? response.final_observations().data() : response.observations().data();
       action = agent_->Observe(next, response.rewards(0), done, response.substeps(0));
       if (!done) continue;
-      ASSIGN_OR_RETURN(qpamdp::EpisodeFeedback f, agent_->EndEpisode());
+      MPDQN_ASSIGN_OR_RETURN(qpamdp::EpisodeFeedback f, agent_->EndEpisode());
       (void)f;
       ++p.episodes;
       recent.Add(response.episode_returns(0), response.goals_scored(0),
@@ -144,7 +144,7 @@ absl::Status QpamdpTrainer::Train(
     if (config_.eval_every > 0 && p.episodes % config_.eval_every == 0 &&
         p.episodes < config_.episodes) {
       const absl::Time eval_start = absl::Now();
-      ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
+      MPDQN_ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
       p.eval_s += absl::ToDoubleSeconds(absl::Now() - eval_start);
       p.updates = agent_->enac_updates();
       p.elapsed_s = absl::ToDoubleSeconds(absl::Now() - start);
@@ -164,7 +164,7 @@ absl::StatusOr<actor::EvaluationResult> QpamdpTrainer::Evaluate(int episodes) {
   const absl::Time start = absl::Now();
   const int n = std::min(episodes, config_.eval_envs);
   const int obs = config_.shape.observation_size(), params = config_.shape.parameter_size();
-  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(
+  MPDQN_ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(
                                  OpenRequest(config_, n, seeds::TrainerEvaluation(config_.seed))));
   actor::EpisodeQuota quota = actor::EpisodeQuota::PerEnvironment(n, episodes);
   actor::EvaluationTally tally;
@@ -181,8 +181,8 @@ absl::StatusOr<actor::EvaluationResult> QpamdpTrainer::Evaluate(int episodes) {
       request.set_actions(i, a);
       agent_->GreedyParameters(s, a, request.mutable_params()->mutable_data() + i * params);
     }
-    RETURN_IF_ERROR(env->Step(request, &response));
-    RETURN_IF_ERROR(CheckResponse(response, n, obs));
+    MPDQN_RETURN_IF_ERROR(env->Step(request, &response));
+    MPDQN_RETURN_IF_ERROR(CheckResponse(response, n, obs));
     for (int i = 0; i < n; ++i) {
       if (!(response.terminals(i) || response.truncations(i))) continue;
       if (quota.Take(i)) {

@@ -125,10 +125,10 @@ absl::Status RunQpamdp(const OptionMap& options) {
           absl::StrCat("--", flag, " is not supported for algorithm qpamdp"));
     }
   }
-  ASSIGN_OR_RETURN(learner::QpamdpRunConfig config, learner::QpamdpRunConfigFrom(options));
-  ASSIGN_OR_RETURN(auto trainer, learner::QpamdpTrainer::Create(config));
+  MPDQN_ASSIGN_OR_RETURN(learner::QpamdpRunConfig config, learner::QpamdpRunConfigFrom(options));
+  MPDQN_ASSIGN_OR_RETURN(auto trainer, learner::QpamdpTrainer::Create(config));
   Reporter reporter(config.episodes);
-  RETURN_IF_ERROR(reporter.Open());
+  MPDQN_RETURN_IF_ERROR(reporter.Open());
   const qpamdp::QpamdpConfig& a = config.agent;
   spdlog::info("mpdqn-train: Q-PAMDP on {}, {} episodes, seed {}: {} Sarsa(λ) episodes, then "
                "cycles of {} eNAC updates × {} rollouts and {} re-exploration episodes; {} "
@@ -137,7 +137,7 @@ absl::Status RunQpamdp(const OptionMap& options) {
                a.enac_updates, a.enac_rollouts, a.relearn_episodes,
                trainer->agent().basis().size(), trainer->agent().parameters().size());
   learner::TrainProgress last;
-  RETURN_IF_ERROR(trainer->Train(
+  MPDQN_RETURN_IF_ERROR(trainer->Train(
       absl::GetFlag(FLAGS_progress_every_s),
       [&](const learner::TrainProgress& p) {
         last = p;
@@ -151,7 +151,7 @@ absl::Status RunQpamdp(const OptionMap& options) {
                last.episodes, last.steps, last.updates, trainer->agent().sarsa_steps(),
                last.elapsed_s);
   if (config.eval_episodes > 0) {
-    ASSIGN_OR_RETURN(auto e, trainer->Evaluate(config.eval_episodes));
+    MPDQN_ASSIGN_OR_RETURN(auto e, trainer->Evaluate(config.eval_episodes));
     reporter.Final(last, e);
   }
   return absl::OkStatus();
@@ -160,26 +160,26 @@ absl::Status RunQpamdp(const OptionMap& options) {
 absl::Status Run() {
   OptionMap options;
   if (!absl::GetFlag(FLAGS_config).empty()) {
-    ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
+    MPDQN_ASSIGN_OR_RETURN(options, LoadConfigFile(absl::GetFlag(FLAGS_config)));
   }
-  RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
+  MPDQN_RETURN_IF_ERROR(ApplyOverrides(absl::GetFlag(FLAGS_set), &options));
   if (absl::GetFlag(FLAGS_seed) >= 0) options["seed"] = std::to_string(absl::GetFlag(FLAGS_seed));
   if (absl::GetFlag(FLAGS_episodes) >= 0) {
     options["episodes"] = std::to_string(absl::GetFlag(FLAGS_episodes));
   }
   if (learner::IsQpamdp(options)) return RunQpamdp(options);
   nets::ConfigureTorchRuntime(absl::GetFlag(FLAGS_threads));
-  ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
+  MPDQN_ASSIGN_OR_RETURN(learner::TrainerConfig config, learner::TrainerConfigFrom(options));
   torch::manual_seed(config.seed);
-  ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
-  ASSIGN_OR_RETURN(auto trainer, learner::Trainer::Create(config, device));
+  MPDQN_ASSIGN_OR_RETURN(torch::Device device, nets::ParseDevice(absl::GetFlag(FLAGS_device)));
+  MPDQN_ASSIGN_OR_RETURN(auto trainer, learner::Trainer::Create(config, device));
   if (!absl::GetFlag(FLAGS_load).empty()) {
-    RETURN_IF_ERROR(trainer->core().agent().Load(absl::GetFlag(FLAGS_load)));
+    MPDQN_RETURN_IF_ERROR(trainer->core().agent().Load(absl::GetFlag(FLAGS_load)));
     spdlog::info("loaded agent from {} ({} updates)", absl::GetFlag(FLAGS_load),
                  trainer->core().updates());
   }
   Reporter reporter(config.episodes);
-  RETURN_IF_ERROR(reporter.Open());
+  MPDQN_RETURN_IF_ERROR(reporter.Open());
   auto emit = [&](const std::string& line) { reporter.Emit(line); };
   spdlog::info("mpdqn-train: {} on {} ({} env{}), {} episodes, seed {}, device {}",
                nets::AlgorithmName(config.core.agent.networks.algorithm), config.domain,
@@ -206,7 +206,7 @@ absl::Status Run() {
     };
   }
   learner::TrainProgress last;
-  RETURN_IF_ERROR(trainer->Train(absl::GetFlag(FLAGS_progress_every_s),
+  MPDQN_RETURN_IF_ERROR(trainer->Train(absl::GetFlag(FLAGS_progress_every_s),
                                  [&](const learner::TrainProgress& p) {
                                    last = p;
                                    reporter.Progress(p);
@@ -232,11 +232,11 @@ absl::Status Run() {
                          last.episodes, last.elapsed_s, last.elapsed_s - last.eval_s));
   }
   if (!absl::GetFlag(FLAGS_save).empty()) {
-    RETURN_IF_ERROR(trainer->core().agent().Save(absl::GetFlag(FLAGS_save)));
+    MPDQN_RETURN_IF_ERROR(trainer->core().agent().Save(absl::GetFlag(FLAGS_save)));
     spdlog::info("saved agent to {}", absl::GetFlag(FLAGS_save));
   }
   if (config.eval_episodes > 0) {
-    ASSIGN_OR_RETURN(auto e, trainer->Evaluate(config.eval_episodes));
+    MPDQN_ASSIGN_OR_RETURN(auto e, trainer->Evaluate(config.eval_episodes));
     reporter.Final(last, e);
   }
   return absl::OkStatus();

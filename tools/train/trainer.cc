@@ -19,16 +19,16 @@ v1::OpenSessionRequest OpenRequest(const TrainerConfig& c, int num_envs, uint64_
 
 absl::StatusOr<TrainerConfig> TrainerConfigFrom(const OptionMap& options) {
   TrainerConfig domain_only;
-  RETURN_IF_ERROR(PresetDomainFrom(options, &domain_only.domain, &domain_only.domain_options));
-  ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(domain_only, 1, 1)));
+  MPDQN_RETURN_IF_ERROR(PresetDomainFrom(options, &domain_only.domain, &domain_only.domain_options));
+  MPDQN_ASSIGN_OR_RETURN(auto probe, actor::LocalEnvironment::Open(OpenRequest(domain_only, 1, 1)));
   return PresetFrom(options, probe->spec());
 }
 
 absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainerConfig& config,
                                                          torch::Device device) {
-  RETURN_IF_ERROR(config.core.Validate());
-  RETURN_IF_ERROR(config.exploration.Validate());
-  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(
+  MPDQN_RETURN_IF_ERROR(config.core.Validate());
+  MPDQN_RETURN_IF_ERROR(config.exploration.Validate());
+  MPDQN_ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(
                                  OpenRequest(config, config.num_envs, config.seed)));
   return std::unique_ptr<Trainer>(new Trainer(config, device, std::move(env)));
 }
@@ -41,7 +41,7 @@ Trainer::Trainer(const TrainerConfig& config, torch::Device device,
 
 absl::StatusOr<actor::EvaluationResult> Trainer::Evaluate(int episodes) {
   // Evaluation environments never share the training environments' seeds.
-  ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(OpenRequest(
+  MPDQN_ASSIGN_OR_RETURN(auto env, actor::LocalEnvironment::Open(OpenRequest(
                                  config_, std::min(episodes, config_.eval_envs),
                                  seeds::TrainerEvaluation(config_.seed))));
   return actor::EvaluateGreedy(core_->agent().online(), env.get(), episodes);
@@ -86,7 +86,7 @@ absl::Status Trainer::Train(
   };
   act();
   while (p.episodes < config_.episodes && !p.target_reached) {
-    RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
+    MPDQN_RETURN_IF_ERROR(collector.Step(request, &quota, &finished));
     p.steps += acting.num_envs();
     const int64_t before = p.episodes;
     const double played_with = p.epsilon;
@@ -102,13 +102,13 @@ absl::Status Trainer::Train(
       for (int env = 0; env < acting.num_envs(); ++env) {
         const int f = finished_of_env[env];
         const Episode& e = f >= 0 ? finished[f].episode : acting.episode_in_progress(env);
-        RETURN_IF_ERROR(core_->InsertTransition(e, e.length() - 1, /*ended=*/f >= 0));
+        MPDQN_RETURN_IF_ERROR(core_->InsertTransition(e, e.length() - 1, /*ended=*/f >= 0));
         if (on_transition) on_transition(e, e.length() - 1, f >= 0);
         core_->RunOwedUpdates();
       }
     } else {
       for (size_t i = 0; i < counted; ++i) {
-        RETURN_IF_ERROR(core_->InsertEpisode(finished[i].episode));
+        MPDQN_RETURN_IF_ERROR(core_->InsertEpisode(finished[i].episode));
         core_->RunOwedUpdates();
       }
     }
@@ -125,7 +125,7 @@ absl::Status Trainer::Train(
         before / config_.eval_every != p.episodes / config_.eval_every &&
         p.episodes < config_.episodes) {
       const absl::Time eval_start = absl::Now();
-      ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
+      MPDQN_ASSIGN_OR_RETURN(auto e, Evaluate(config_.periodic_eval_episodes));
       p.eval_s += absl::ToDoubleSeconds(absl::Now() - eval_start);
       p.updates = core_->updates();
       p.elapsed_s = absl::ToDoubleSeconds(absl::Now() - start);

@@ -82,9 +82,9 @@ void GoalFeatures(const double* s, double* f) {
 absl::StatusOr<GoalOptions> GoalOptions::FromMap(const OptionMap& options, OptionMap* resolved) {
   OptionReader r(options);
   GoalOptions o;
-  ASSIGN_OR_RETURN(o.scale_observations, r.Bool("scale_observations", o.scale_observations));
-  ASSIGN_OR_RETURN(o.scale_actions, r.Bool("scale_actions", o.scale_actions));
-  RETURN_IF_ERROR(r.CheckAllUsed());
+  MPDQN_ASSIGN_OR_RETURN(o.scale_observations, r.Bool("scale_observations", o.scale_observations));
+  MPDQN_ASSIGN_OR_RETURN(o.scale_actions, r.Bool("scale_actions", o.scale_actions));
+  MPDQN_RETURN_IF_ERROR(r.CheckAllUsed());
   if (resolved) *resolved = r.resolved();
   return o;
 }
@@ -167,7 +167,7 @@ StepOutcome GoalDomain::Step(int action, const float* params, double* observatio
 
 absl::StatusOr<std::unique_ptr<Domain>> CreateGoalDomain(const OptionMap& options) {
   OptionMap resolved;
-  ASSIGN_OR_RETURN(GoalOptions o, GoalOptions::FromMap(options, &resolved));
+  MPDQN_ASSIGN_OR_RETURN(GoalOptions o, GoalOptions::FromMap(options, &resolved));
   return std::unique_ptr<Domain>(new GoalDomain(o, std::move(resolved)));
 }
 

@@ -68,8 +68,8 @@ DomainSpec MakeSpec(const HfoOptions& o, OptionMap resolved) {
 absl::StatusOr<HfoOptions> HfoOptions::FromMap(const OptionMap& options, OptionMap* resolved) {
   OptionReader r(options);
   HfoOptions o;
-  ASSIGN_OR_RETURN(o.server.noise, r.Bool("noise", o.server.noise));
-  ASSIGN_OR_RETURN(std::string variant, r.String("features", "C"));
+  MPDQN_ASSIGN_OR_RETURN(o.server.noise, r.Bool("noise", o.server.noise));
+  MPDQN_ASSIGN_OR_RETURN(std::string variant, r.String("features", "C"));
   if (variant == "A") {
     o.features = FeatureVariant::kA;
   } else if (variant == "B") {
@@ -82,17 +82,17 @@ absl::StatusOr<HfoOptions> HfoOptions::FromMap(const OptionMap& options, OptionM
         variant, "'"));
   }
   // One switch for every reference artefact, each of which can be set on its own too.
-  ASSIGN_OR_RETURN(bool artefacts, r.Bool("reference_artefacts", true));
-  ASSIGN_OR_RETURN(o.hidden_end_cycles, r.Bool("hidden_end_cycles", artefacts));
-  ASSIGN_OR_RETURN(o.gym_reset, r.Bool("gym_reset", artefacts));
-  ASSIGN_OR_RETURN(o.terminal_reward_deltas, r.Bool("terminal_reward_deltas", artefacts));
-  ASSIGN_OR_RETURN(o.server.frames_per_trial,
+  MPDQN_ASSIGN_OR_RETURN(bool artefacts, r.Bool("reference_artefacts", true));
+  MPDQN_ASSIGN_OR_RETURN(o.hidden_end_cycles, r.Bool("hidden_end_cycles", artefacts));
+  MPDQN_ASSIGN_OR_RETURN(o.gym_reset, r.Bool("gym_reset", artefacts));
+  MPDQN_ASSIGN_OR_RETURN(o.terminal_reward_deltas, r.Bool("terminal_reward_deltas", artefacts));
+  MPDQN_ASSIGN_OR_RETURN(o.server.frames_per_trial,
                    r.Int("frames_per_trial", o.server.frames_per_trial, 1, 1000000));
-  ASSIGN_OR_RETURN(o.server.untouched_time,
+  MPDQN_ASSIGN_OR_RETURN(o.server.untouched_time,
                    r.Int("untouched_time", o.server.untouched_time, 1, 1000000));
-  ASSIGN_OR_RETURN(o.server.offense_on_ball, r.Bool("offense_on_ball", o.server.offense_on_ball));
-  ASSIGN_OR_RETURN(o.scale_actions, r.Bool("scale_actions", o.scale_actions));
-  RETURN_IF_ERROR(r.CheckAllUsed());
+  MPDQN_ASSIGN_OR_RETURN(o.server.offense_on_ball, r.Bool("offense_on_ball", o.server.offense_on_ball));
+  MPDQN_ASSIGN_OR_RETURN(o.scale_actions, r.Bool("scale_actions", o.scale_actions));
+  MPDQN_RETURN_IF_ERROR(r.CheckAllUsed());
   if (resolved) *resolved = r.resolved();
   return o;
 }
@@ -211,7 +211,7 @@ StepOutcome HfoDomain::Step(int action, const float* params, double* observation
 
 absl::StatusOr<std::unique_ptr<Domain>> CreateHfoDomain(const OptionMap& options) {
   OptionMap resolved;
-  ASSIGN_OR_RETURN(HfoOptions o, HfoOptions::FromMap(options, &resolved));
+  MPDQN_ASSIGN_OR_RETURN(HfoOptions o, HfoOptions::FromMap(options, &resolved));
   return std::unique_ptr<Domain>(new HfoDomain(o, std::move(resolved)));
 }
 

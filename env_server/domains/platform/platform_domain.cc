@@ -41,11 +41,11 @@ absl::StatusOr<PlatformOptions> PlatformOptions::FromMap(const OptionMap& option
                                                          OptionMap* resolved) {
   OptionReader r(options);
   PlatformOptions o;
-  ASSIGN_OR_RETURN(o.scale_observations, r.Bool("scale_observations", o.scale_observations));
-  ASSIGN_OR_RETURN(o.scale_actions, r.Bool("scale_actions", o.scale_actions));
-  ASSIGN_OR_RETURN(o.max_episode_steps,
+  MPDQN_ASSIGN_OR_RETURN(o.scale_observations, r.Bool("scale_observations", o.scale_observations));
+  MPDQN_ASSIGN_OR_RETURN(o.scale_actions, r.Bool("scale_actions", o.scale_actions));
+  MPDQN_ASSIGN_OR_RETURN(o.max_episode_steps,
                    r.Int("max_episode_steps", o.max_episode_steps, 1, 1000000));
-  RETURN_IF_ERROR(r.CheckAllUsed());
+  MPDQN_RETURN_IF_ERROR(r.CheckAllUsed());
   if (resolved) *resolved = r.resolved();
   return o;
 }
@@ -101,7 +101,7 @@ StepOutcome PlatformDomain::Step(int action, const float* params, double* observ
 
 absl::StatusOr<std::unique_ptr<Domain>> CreatePlatformDomain(const OptionMap& options) {
   OptionMap resolved;
-  ASSIGN_OR_RETURN(PlatformOptions o, PlatformOptions::FromMap(options, &resolved));
+  MPDQN_ASSIGN_OR_RETURN(PlatformOptions o, PlatformOptions::FromMap(options, &resolved));
   return std::unique_ptr<Domain>(new PlatformDomain(o, std::move(resolved)));
 }
 
