@@ -4,7 +4,7 @@ add_library(mpdqn_actor STATIC exploration.cc environment.cc remote_environment.
             evaluation.cc evaluation_tally.cc collector.cc episode_quota.cc backoff.cc episode_sink.cc episode_pieces.cc policy_watcher.cc
             actor_runtime.cc)
 add_library(mpdqn::actor ALIAS mpdqn_actor)
-target_link_libraries(mpdqn_actor PUBLIC mpdqn::nets mpdqn::env_client
+target_link_libraries(mpdqn_actor PUBLIC mpdqn::nets mpdqn::env_client mpdqn::metrics
                       PRIVATE mpdqn::wire mpdqn::policy_wire)
 
 # mpdqn::local_environment — LocalEnvironment: environments in this process through the env

@@ -62,6 +62,27 @@ std::string ActorSummary::ToJson(const std::string& actor_id) const {
       figures.mean_steps_to_goal, figures.steps_to_goal_per_episode);
 }
 
+void WriteActorMetrics(const v1::ActorStatusResponse& s, metrics::MetricsWriter& w) {
+  const metrics::Labels id = {{"actor", s.actor_id()}};
+  w.Counter("mpdqn_actor_steps_total", "Environment steps of acknowledged episodes",
+            static_cast<double>(s.steps_submitted()), id);
+  w.Counter("mpdqn_actor_episodes_total", "Episodes the learner acknowledged as accepted",
+            static_cast<double>(s.episodes_submitted()), id);
+  w.Counter("mpdqn_actor_episodes_dropped_total", "Episodes lost with an env-server session",
+            static_cast<double>(s.episodes_dropped()), id);
+  w.Counter("mpdqn_actor_episodes_rejected_total", "Episodes the learner refused",
+            static_cast<double>(s.episodes_rejected()), id);
+  w.Counter("mpdqn_actor_reconnects_total", "Env-server sessions opened after the first",
+            s.sessions_opened() > 0 ? static_cast<double>(s.sessions_opened() - 1) : 0.0, id);
+  w.Gauge("mpdqn_actor_policy_version",
+          "Policy version the actor acts with (lag: the learner's mpdqn_learner_policy_version "
+          "minus this)",
+          static_cast<double>(s.policy_version()), id);
+  w.Gauge("mpdqn_actor_epsilon", "Exploration rate", s.epsilon(), id);
+  w.Gauge("mpdqn_actor_steps_per_second", "Environment steps per second", s.steps_per_second(), id);
+  w.Gauge("mpdqn_actor_recent_return", "Return of the last 100 episodes", s.recent_return(), id);
+}
+
 namespace {
 
 EpisodeSinkConfig SinkConfigFor(const ActorConfig& config) {

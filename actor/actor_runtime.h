@@ -20,6 +20,7 @@
 #include "common/episode_window.h"
 #include "common/exploration_config.h"
 #include "common/grpc/grpc_util.h"
+#include "common/metrics/metrics_server.h"
 #include "common/options.h"
 #include "common/rate_meter.h"
 #include "mpdqn/v1/actor_service.grpc.pb.h"
@@ -91,6 +92,9 @@ struct ActorSummary {
   EvaluationResult figures;
   std::string ToJson(const std::string& actor_id) const;
 };
+
+// The actor's /metrics page: the figures of `status` (a GetStatus answer).
+void WriteActorMetrics(const v1::ActorStatusResponse& status, metrics::MetricsWriter& w);
 
 // Runs until `stop` or max_episodes, then flushes. Errors only for a bad config or a policy
 // whose architecture this actor cannot build; env server and learner failures are retried.

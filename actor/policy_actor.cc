@@ -9,23 +9,13 @@
 #include "common/status.h"
 
 namespace mpdqn::actor {
-namespace {
-
-std::vector<int> Offsets(const v1::DomainSpec& spec) {
-  std::vector<int> o = {0};
-  for (const auto& a : spec.actions()) o.push_back(o.back() + a.parameters_size());
-  return o;
-}
-
-}  // namespace
 
 absl::Status PolicyActor::CheckCompatible(const nets::PolicyNetworks& policy,
                                           const v1::OpenSessionResponse& opened) {
   const v1::DomainSpec& spec = opened.spec();
   const nets::NetworkConfig& c = policy->config();
   const int obs = spec.observation_size();
-  int params = 0;
-  for (const auto& a : spec.actions()) params += a.parameters_size();
+  const int params = nets::ParamOffsetsOf(spec).back();
   if (obs < 1 || opened.observations_size() % obs != 0 || opened.observations_size() == 0 ||
       params != spec.parameter_size()) {
     return absl::InvalidArgumentError("the session's spec and first observations disagree");
@@ -48,7 +38,7 @@ PolicyActor::PolicyActor(nets::PolicyNetworks policy, const v1::OpenSessionRespo
       param_size_(opened.spec().parameter_size()),
       num_actions_(opened.spec().actions_size()),
       paddpg_(!nets::IsPdqnFamily(policy_->config().algorithm)),
-      explorer_(exploration, num_envs_, Offsets(opened.spec()), paddpg_, seed) {
+      explorer_(exploration, num_envs_, nets::ParamOffsetsOf(opened.spec()), paddpg_, seed) {
   MPDQN_CHECK(policy_->config().state_size == obs_size_);
   MPDQN_CHECK(policy_->config().param_size() == param_size_);
   MPDQN_CHECK(policy_->config().num_actions() == num_actions_);

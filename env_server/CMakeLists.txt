@@ -8,7 +8,7 @@ target_link_libraries(mpdqn_env_session PUBLIC mpdqn::domains mpdqn::proto PRIVA
 
 add_library(mpdqn_env_service STATIC env_service.cc)
 add_library(mpdqn::env_service ALIAS mpdqn_env_service)
-target_link_libraries(mpdqn_env_service PUBLIC mpdqn::env_session mpdqn::grpc_util)
+target_link_libraries(mpdqn_env_service PUBLIC mpdqn::env_session mpdqn::grpc_util mpdqn::metrics)
 
 add_executable(mpdqn-env-server main.cc)
 target_link_libraries(mpdqn-env-server PRIVATE mpdqn::env_service mpdqn::security_flags mpdqn::metrics

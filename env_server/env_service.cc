@@ -126,4 +126,22 @@ grpc::ServerBidiReactor<v1::SessionRequest, v1::SessionResponse>* EnvServiceImpl
   return new SessionReactor(this, context);
 }
 
+void WriteEnvMetrics(const v1::EnvStatusResponse& s, const LatencyHistogram::Snapshot& step_latency,
+                     metrics::MetricsWriter& w) {
+  w.Counter("mpdqn_env_steps_total", "Environment steps served (one per environment per step)",
+            static_cast<double>(s.steps_served()));
+  w.Counter("mpdqn_env_episodes_total", "Episodes completed",
+            static_cast<double>(s.episodes_completed()));
+  w.Counter("mpdqn_env_sessions_total", "Sessions opened", static_cast<double>(s.sessions_total()));
+  w.Gauge("mpdqn_env_sessions_active", "Open sessions", s.active_sessions());
+  w.Gauge("mpdqn_env_envs_active", "Environments in open sessions", s.active_envs());
+  w.Gauge("mpdqn_env_steps_per_second", "Environment steps per second (last few seconds)",
+          s.steps_per_second());
+  for (const auto& e : s.errors()) {
+    w.Counter("mpdqn_env_refused_requests_total", "Refused requests by kind",
+              static_cast<double>(e.count()), {{"kind", e.kind()}});
+  }
+  w.Histogram("mpdqn_env_step_seconds", "Time to serve one vector step", step_latency);
+}
+
 }  // namespace mpdqn

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "env_server/env_session.h"
+#include "common/metrics/metrics_server.h"
 #include "env_server/env_stats.h"
 #include "mpdqn/v1/env_service.grpc.pb.h"
 
@@ -43,5 +44,10 @@ class EnvServiceImpl final : public v1::EnvService::CallbackService {
   std::atomic<uint64_t> next_session_id_{1};
   std::atomic<int> open_streams_{0};
 };
+
+// The env server's /metrics page: the figures of `status` (a GetStatus answer) and the step
+// latency histogram.
+void WriteEnvMetrics(const v1::EnvStatusResponse& status,
+                     const LatencyHistogram::Snapshot& step_latency, metrics::MetricsWriter& w);
 
 }  // namespace mpdqn

@@ -64,20 +64,7 @@ int main(int argc, char** argv) {
   auto metrics = mpdqn::metrics::StartMetricsFromFlags([&](mpdqn::metrics::MetricsWriter& w) {
     mpdqn::v1::EnvStatusResponse s;
     service.stats().Fill(&s);
-    w.Counter("mpdqn_env_steps_total", "Environment steps served (one per environment per step)",
-              static_cast<double>(s.steps_served()));
-    w.Counter("mpdqn_env_episodes_total", "Episodes completed", static_cast<double>(s.episodes_completed()));
-    w.Counter("mpdqn_env_sessions_total", "Sessions opened", static_cast<double>(s.sessions_total()));
-    w.Gauge("mpdqn_env_sessions_active", "Open sessions", s.active_sessions());
-    w.Gauge("mpdqn_env_envs_active", "Environments in open sessions", s.active_envs());
-    w.Gauge("mpdqn_env_steps_per_second", "Environment steps per second (last few seconds)",
-            s.steps_per_second());
-    for (const auto& e : s.errors()) {
-      w.Counter("mpdqn_env_refused_requests_total", "Refused requests by kind",
-                static_cast<double>(e.count()), {{"kind", e.kind()}});
-    }
-    w.Histogram("mpdqn_env_step_seconds", "Time to serve one vector step",
-                service.stats().step_latency.Take());
+    mpdqn::WriteEnvMetrics(s, service.stats().step_latency.Take(), w);
   });
   if (!metrics.ok()) return Fail(metrics.status());
   mpdqn::WritePortFile(absl::GetFlag(FLAGS_port_file), started->port);

@@ -11,11 +11,12 @@ add_library(mpdqn::dense ALIAS mpdqn_dense)
 target_link_libraries(mpdqn_dense PUBLIC mpdqn::common PRIVATE BLAS::BLAS)
 target_include_directories(mpdqn_dense SYSTEM PRIVATE ${MPDQN_CBLAS_INCLUDE_DIR})
 
-# mpdqn::network_config — NetworkConfig, the algorithm names and bounds, NamedTensor: what
-# describes networks and weights, torch-free (the gRPC edges and common/wire use it).
+# mpdqn::network_config — NetworkConfig, the algorithm names and bounds, NamedTensor, a domain
+# spec's parameter blocks: what describes networks and weights, torch-free (the gRPC edges and
+# common/wire use it).
 add_library(mpdqn_network_config STATIC network_config.cc)
 add_library(mpdqn::network_config ALIAS mpdqn_network_config)
-target_link_libraries(mpdqn_network_config PUBLIC mpdqn::common)
+target_link_libraries(mpdqn_network_config PUBLIC mpdqn::common mpdqn::proto)
 
 # mpdqn::nets — the torch models both actors and the learner need. The only LibTorch code
 # outside learner/.

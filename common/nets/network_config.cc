@@ -91,4 +91,17 @@ absl::Status NetworkConfig::Validate() const {
   return absl::OkStatus();
 }
 
+std::vector<int> ParamSizesOf(const v1::DomainSpec& spec) {
+  std::vector<int> sizes;
+  sizes.reserve(static_cast<size_t>(spec.actions_size()));
+  for (const v1::ActionSpec& a : spec.actions()) sizes.push_back(a.parameters_size());
+  return sizes;
+}
+
+std::vector<int> ParamOffsetsOf(const v1::DomainSpec& spec) {
+  std::vector<int> offsets = {0};
+  for (int p : ParamSizesOf(spec)) offsets.push_back(offsets.back() + p);
+  return offsets;
+}
+
 }  // namespace mpdqn::nets

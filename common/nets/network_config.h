@@ -11,6 +11,7 @@
 
 #include "absl/status/statusor.h"
 #include "common/nets/dense.h"
+#include "mpdqn/v1/domain.pb.h"
 
 namespace mpdqn::nets {
 
@@ -52,4 +53,10 @@ struct NamedTensor {
   std::vector<int64_t> shape;
   std::vector<float> data;
 };
+// A domain spec's parameter blocks, the one place they are read: P_k for each action, and the
+// offsets of the blocks in the flat parameter vector (K + 1 entries: 0, P_0, P_0 + P_1, ...,
+// P). The actor's explorer, the learner's preset and Q-PAMDP size themselves from these.
+std::vector<int> ParamSizesOf(const v1::DomainSpec& spec);
+std::vector<int> ParamOffsetsOf(const v1::DomainSpec& spec);
+
 }  // namespace mpdqn::nets

@@ -11,12 +11,6 @@ EpisodeIntake::EpisodeIntake(const EpisodeChecker* checker, const OpenEpisodesCo
                              bool per_step)
     : checker_(checker), per_step_(per_step), open_(open) {}
 
-std::string EpisodeIntake::ActorIdOf(const v1::SubmitEpisodesRequest& request) {
-  if (!request.actor_id().empty()) return request.actor_id();
-  if (request.stream_id() == 0) return "anonymous";
-  return absl::StrCat("anonymous-", absl::Hex(request.stream_id()));
-}
-
 absl::StatusOr<CheckedRequest> EpisodeIntake::Check(const std::string& actor_id,
                                                     const v1::SubmitEpisodesRequest& request,
                                                     std::string* kind) const {

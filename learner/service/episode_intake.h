@@ -61,12 +61,6 @@ class EpisodeIntake {
   // step by step (one-step targets); else whole episodes, assembled from their pieces.
   EpisodeIntake(const EpisodeChecker* checker, const OpenEpisodesConfig& open, bool per_step);
 
-  // The id a request is counted, de-duplicated and journalled under: its actor_id, or for a
-  // client that sends none one stable name per stream ("anonymous-<stream id, hex>", the same
-  // across its reconnects), and "anonymous" for all such clients without a stream id — never a
-  // name that changes with every connection.
-  static std::string ActorIdOf(const v1::SubmitEpisodesRequest& request);
-
   // The request's limits and each episode: InvalidArgument with the refusal's `kind`.
   absl::StatusOr<CheckedRequest> Check(const std::string& actor_id,
                                        const v1::SubmitEpisodesRequest& request,

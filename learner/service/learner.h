@@ -19,6 +19,7 @@
 #include "absl/synchronization/mutex.h"
 #include "common/exploration_config.h"
 #include "learner/service/episode_intake.h"
+#include "learner/service/learner_api.h"
 #include "learner/service/learner_stats.h"
 #include "learner/service/policy_publisher.h"
 #include "learner/service/recovery.h"
@@ -54,10 +55,10 @@ struct LearnerConfig {
   absl::Status Validate() const;
 };
 
-class Learner {
+class Learner final : public LearnerApi {
  public:
   Learner(const LearnerConfig& config, torch::Device device);
-  ~Learner();  // stops the update thread
+  ~Learner() override;  // stops the update thread
 
   // One of these two before Start. Resume restores the newest checkpoint in
   // config.checkpoint_dir and then stores again, from the journal, every training request
@@ -80,27 +81,27 @@ class Learner {
   // journalled (when there is a journal) before it is stored; if that fails it is refused
   // (Unavailable: the actor resends it). Refusals are counted by kind in GetStatus.
   absl::Status Submit(const std::string& actor_id, const v1::SubmitEpisodesRequest& request,
-                      absl::Duration max_wait);
+                      absl::Duration max_wait) override;
   // The newest snapshot; waits up to `max_wait` for one newer than `known_version`.
   std::shared_ptr<const PolicySnapshot> WaitForPolicy(uint64_t known_version,
-                                                      absl::Duration max_wait) {
+                                                      absl::Duration max_wait) override {
     return publisher_.Wait(known_version, max_wait);
   }
   uint64_t versions_published() const { return publisher_.published(); }
-  const nets::NetworkConfig& networks() const { return config_.core.agent.networks; }
-  uint64_t global_episodes() const { return intake_.global_episodes(); }
-  double epsilon() const { return config_.epsilon.Value(global_episodes()); }
-  int64_t updates() const { return figures_.updates.load(); }
+  const nets::NetworkConfig& networks() const override { return config_.core.agent.networks; }
+  uint64_t global_episodes() const override { return intake_.global_episodes(); }
+  double epsilon() const override { return config_.epsilon.Value(global_episodes()); }
+  int64_t updates() const override { return figures_.updates.load(); }
   // The last update's figures (q_loss, actor_objective), as GetStatus reports them.
   std::pair<double, double> last_losses() const {
     return {figures_.q_loss.load(), figures_.actor_objective.load()};
   }
-  void FillStatus(v1::LearnerStatusResponse* out) const;
-  LearnerStats& stats() { return stats_; }
+  void FillStatus(v1::LearnerStatusResponse* out) const override;
+  LearnerStats& stats() override { return stats_; }
   // Writes checkpoint-<updates>.pt (atomic, durable, newest N kept) with the counts, the
   // journal position and every actor's last accepted sequence; then drops the journal files no
   // kept checkpoint needs. The weights are copied under the update lock, written after it.
-  absl::StatusOr<std::string> WriteCheckpoint();
+  absl::StatusOr<std::string> WriteCheckpoint() override;
 
  private:
   void UpdateLoop();

@@ -18,6 +18,7 @@
 #include "common/signals.h"
 #include "common/status.h"
 #include "env_server/client/env_client.h"
+#include "learner/service/learner.h"
 #include "learner/service/learner_service.h"
 #include "learner/training/preset.h"
 #include "spdlog/spdlog.h"

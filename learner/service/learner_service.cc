@@ -1,10 +1,18 @@
 #include "learner/service/learner_service.h"
 
+#include "absl/strings/str_cat.h"
+
 #include "common/grpc/grpc_util.h"
 #include "common/wire/policy_wire.h"
 #include "common/wire/status_wire.h"
 
 namespace mpdqn::learner {
+
+std::string ActorIdOf(const v1::SubmitEpisodesRequest& request) {
+  if (!request.actor_id().empty()) return request.actor_id();
+  if (request.stream_id() == 0) return "anonymous";
+  return absl::StrCat("anonymous-", absl::Hex(request.stream_id()));
+}
 
 grpc::Status LearnerServiceImpl::Authenticate(const grpc::ServerContext& context) {
   grpc::Status s = CheckAuth(context, auth_token_);
@@ -21,7 +29,7 @@ grpc::Status LearnerServiceImpl::SubmitEpisodes(
   while (!shutting_down_ && stream->Read(&request)) {
     response.Clear();
     response.set_sequence(request.sequence());
-    const std::string actor = EpisodeIntake::ActorIdOf(request);
+    const std::string actor = ActorIdOf(request);
     const absl::Time start = absl::Now();
     absl::Status s = learner_->Submit(actor, request, absl::Seconds(30));
     learner_->stats().submit_latency.Observe(absl::ToDoubleSeconds(absl::Now() - start));

@@ -1,20 +1,21 @@
 // LearnerServiceImpl: the gRPC edge of the Learner (synchronous API: one thread per stream, so
 // acknowledgements can wait for the rate limiter). Handlers check the token, validate and
-// delegate; statuses are converted only here.
+// delegate; statuses are converted only here. Torch-free: it sees the learner through
+// LearnerApi.
 #pragma once
 
 #include <atomic>
 #include <string>
 
 #include "absl/synchronization/mutex.h"
-#include "learner/service/learner.h"
+#include "learner/service/learner_api.h"
 #include "mpdqn/v1/learner_service.grpc.pb.h"
 
 namespace mpdqn::learner {
 
 class LearnerServiceImpl final : public v1::LearnerService::Service {
  public:
-  LearnerServiceImpl(Learner* learner, std::string auth_token)
+  LearnerServiceImpl(LearnerApi* learner, std::string auth_token)
       : learner_(learner), auth_token_(std::move(auth_token)) {}
 
   // Makes open WatchPolicy streams return (call before Server::Shutdown).
@@ -34,7 +35,7 @@ class LearnerServiceImpl final : public v1::LearnerService::Service {
  private:
   grpc::Status Authenticate(const grpc::ServerContext& context);
 
-  Learner* learner_;
+  LearnerApi* learner_;
   const std::string auth_token_;
   std::atomic<bool> shutting_down_{false};
   // Checkpoint calls write at most one checkpoint a second (each copies the weights under the

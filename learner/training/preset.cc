@@ -5,6 +5,7 @@
 #include "absl/strings/numbers.h"
 
 #include "absl/strings/str_cat.h"
+#include "common/nets/network_config.h"
 #include "common/nets/network_options.h"
 #include "common/status.h"
 #include "learner/agents/agent_options.h"
@@ -63,8 +64,8 @@ absl::StatusOr<Preset> PresetFrom(const OptionMap& options, const v1::DomainSpec
                                                    spec.max_episode_steps(), " outside 1..",
                                                    kMaxEpisodeSteps));
   }
-  std::vector<int64_t> param_sizes;
-  for (const auto& a : spec.actions()) param_sizes.push_back(a.parameters_size());
+  const std::vector<int> sizes = nets::ParamSizesOf(spec);
+  const std::vector<int64_t> param_sizes(sizes.begin(), sizes.end());
   MPDQN_ASSIGN_OR_RETURN(nets::NetworkConfig networks,
                    nets::NetworkConfigFrom(r, spec.observation_size(), param_sizes));
   t.core.seed = t.seed;

@@ -13,6 +13,7 @@
 #include "common/wire/episode_wire.h"
 #include "common/wire/policy_wire.h"
 #include "learner/service/episode_intake.h"
+#include "learner/service/learner_api.h"
 #include "learner/service/learner_stats.h"
 #include "learner/service/policy_publisher.h"
 #include "learner/service/recovery.h"
@@ -96,11 +97,11 @@ TEST(IntakeNames, AClientWithoutAnIdGetsOneStableNamePerStream) {
   v1::SubmitEpisodesRequest r;
   r.set_actor_id("actor-7");
   r.set_stream_id(0xabc);
-  EXPECT_EQ(EpisodeIntake::ActorIdOf(r), "actor-7");
+  EXPECT_EQ(ActorIdOf(r), "actor-7");
   r.clear_actor_id();
-  EXPECT_EQ(EpisodeIntake::ActorIdOf(r), "anonymous-abc") << "the same on every reconnect";
+  EXPECT_EQ(ActorIdOf(r), "anonymous-abc") << "the same on every reconnect";
   r.set_stream_id(0);
-  EXPECT_EQ(EpisodeIntake::ActorIdOf(r), "anonymous");
+  EXPECT_EQ(ActorIdOf(r), "anonymous");
 }
 
 TEST_F(Intake, AcceptInsertsInOrderCountsAndAcknowledgesAResendWithoutStoringIt) {

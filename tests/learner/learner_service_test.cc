@@ -9,6 +9,7 @@
 #include "common/grpc/grpc_util.h"
 #include "common/wire/episode_wire.h"
 #include "common/wire/policy_wire.h"
+#include "learner/service/learner.h"
 #include "learner/service/learner_service.h"
 #include "tests/learner/learner_test_util.h"
 

@@ -187,8 +187,9 @@ TEST(ReplayMemory, ReturnsMatchTheReferenceNStepReturns) {
     if (testing::GoldenTestName(path) == "index") continue;
     const testing::Struct root = testing::ReadJson(path);
     const testing::Struct& replay = Obj(root, "replay");
-    if (!testing::Has(replay, "n_step_returns") || testing::Has(replay, "actions_layout") &&
-        absl::StrContains(testing::Str(replay, "actions_layout"), "alpha")) {
+    if (!testing::Has(replay, "n_step_returns") ||
+        (testing::Has(replay, "actions_layout") &&
+         absl::StrContains(testing::Str(replay, "actions_layout"), "alpha"))) {
       continue;
     }
     ++cases;

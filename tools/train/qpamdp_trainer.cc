@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "actor/episode_quota.h"
+#include "common/nets/network_config.h"
 #include "common/episode_window.h"
 #include "common/seeds.h"
 #include "common/status.h"
@@ -21,7 +22,7 @@ qpamdp::DomainShape ShapeOf(const v1::DomainSpec& spec) {
   qpamdp::DomainShape s;
   s.observation_low.assign(spec.observation_low().begin(), spec.observation_low().end());
   s.observation_high.assign(spec.observation_high().begin(), spec.observation_high().end());
-  for (const v1::ActionSpec& a : spec.actions()) s.param_counts.push_back(a.parameters_size());
+  s.param_counts = nets::ParamSizesOf(spec);
   return s;
 }
 
