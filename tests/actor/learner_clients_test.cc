@@ -20,7 +20,6 @@ namespace {
 using ::mpdqn::testing::Ack;
 using ::mpdqn::testing::FakeLearner;
 using ::mpdqn::testing::IsOk;
-using ::mpdqn::testing::StatusIs;
 using ::mpdqn::testing::SubmitAnswer;
 
 void AddEpisode(EpisodeSink& sink) {
@@ -48,6 +47,7 @@ EpisodeSinkConfig Config(FakeLearner* learner) {
 
 std::vector<uint64_t> Sequences(const std::vector<v1::SubmitEpisodesRequest>& written) {
   std::vector<uint64_t> out;
+  out.reserve(written.size());
   for (const auto& r : written) out.push_back(r.sequence());
   return out;
 }
