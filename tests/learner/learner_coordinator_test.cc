@@ -4,8 +4,6 @@
 // Recovery (checkpoint and journal written and read back, with a fake loader).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/resource.h>
 
 #include <cmath>
 #include <limits>
@@ -173,17 +171,11 @@ TEST_F(Intake, AJournalThatCannotWriteRefusesTheRequestAndStoresNothing) {
   intake_.AttachJournal(std::move(journal));
   std::string kind;
   ASSERT_THAT(Submit(Request(1, 1, 1), &kind), IsOk());
-  struct sigaction ignore {}, old {};
-  ignore.sa_handler = SIG_IGN;
-  ASSERT_EQ(sigaction(SIGXFSZ, &ignore, &old), 0);
-  struct rlimit saved {};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
-  struct rlimit tight = saved;
-  tight.rlim_cur = fs::file_size(Files(dir_).back()) + 40;
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &tight), 0);
-  const auto refused = Submit(Request(1, 2, 1), &kind);
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &saved), 0);
-  ASSERT_EQ(sigaction(SIGXFSZ, &old, nullptr), 0);
+  absl::StatusOr<EpisodeIntake::Accepted> refused;
+  {
+    const FileSizeLimit full(fs::file_size(Files(dir_).back()) + 40);  // part of a record fits
+    refused = Submit(Request(1, 2, 1), &kind);
+  }
   EXPECT_THAT(refused, StatusIs(absl::StatusCode::kUnavailable, HasSubstr("journal")));
   EXPECT_EQ(kind, "journal");
   EXPECT_EQ(recorder_.seen.size(), 1u);

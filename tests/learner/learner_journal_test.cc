@@ -5,8 +5,6 @@
 // with its update count exactly the checkpoint's, and a resend of an acknowledged request is
 // still recognised; a fresh start on a directory with an earlier run's state is refused.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -254,18 +252,12 @@ TEST_F(TempDir, JournalRefusesAppendsAfterAFailedWriteUntilItIsRepaired) {
   ASSERT_TRUE((*j)->Append(Request("a", 9, 1, 2)).ok());
   const fs::path file = Files(dir_).back();
   const uintmax_t acknowledged = fs::file_size(file);
-  struct sigaction ignore {}, old {};
-  ignore.sa_handler = SIG_IGN;
-  ASSERT_EQ(sigaction(SIGXFSZ, &ignore, &old), 0);
-  struct rlimit saved {};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
-  struct rlimit tight = saved;
-  tight.rlim_cur = acknowledged + 40;  // room for part of the next record only
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &tight), 0);
-  const absl::Status failed = (*j)->Append(Request("a", 9, 2, 2));
-  const absl::Status refused = (*j)->Append(Request("a", 9, 3, 2));
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &saved), 0);
-  ASSERT_EQ(sigaction(SIGXFSZ, &old, nullptr), 0);
+  absl::Status failed, refused;
+  {
+    const FileSizeLimit full(acknowledged + 40);  // room for part of the next record only
+    failed = (*j)->Append(Request("a", 9, 2, 2));
+    refused = (*j)->Append(Request("a", 9, 3, 2));
+  }
   EXPECT_EQ(failed.code(), absl::StatusCode::kUnavailable) << failed;
   EXPECT_EQ(refused.code(), absl::StatusCode::kUnavailable) << refused;
   EXPECT_EQ((*j)->next_index(), 1u);

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,6 +35,31 @@ class TempDir : public ::testing::Test {
     return out;
   }
   std::string dir_;
+};
+
+// While it lives, this process may write files up to `bytes` long only (RLIMIT_FSIZE; SIGXFSZ
+// ignored, so a write past it fails with EFBIG): a disk that fills, for the journal's tests.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(uintmax_t bytes) {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    EXPECT_EQ(sigaction(SIGXFSZ, &ignore, &old_action_), 0);
+    EXPECT_EQ(getrlimit(RLIMIT_FSIZE, &saved_), 0);
+    struct rlimit tight = saved_;
+    tight.rlim_cur = static_cast<rlim_t>(bytes);
+    EXPECT_EQ(setrlimit(RLIMIT_FSIZE, &tight), 0);
+  }
+  ~FileSizeLimit() {
+    EXPECT_EQ(setrlimit(RLIMIT_FSIZE, &saved_), 0);
+    EXPECT_EQ(sigaction(SIGXFSZ, &old_action_, nullptr), 0);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  struct sigaction old_action_ {};
+  struct rlimit saved_ {};
 };
 
 inline Episode PlatformEpisode(int length, float value) {
